@@ -1,0 +1,1 @@
+"""Subcommands of the ``rot`` command line, one module each."""

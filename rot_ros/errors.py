@@ -1,0 +1,40 @@
+"""Errors that reach the user as one line.
+
+Every problem caused by input (a file, a parameter, a name) raises a subclass of
+:class:`RotError`; the command line prints its message on one line and exits with
+code 2, the ROS nodes turn it into an error result and keep serving.
+"""
+
+from __future__ import annotations
+
+
+class RotError(Exception):
+    """Base class of every user-facing error of rot_ros."""
+
+
+class ConfigError(RotError):
+    """A file, field or value given by the user is malformed or out of range."""
+
+
+class UnknownNameError(ConfigError):
+    """A name (soil, rover, scenario, parameter, algorithm) is not known.
+
+    Args:
+        kind: What was looked up, e.g. ``"soil"``.
+        name: The name that was given.
+        known: The names that would have been accepted.
+    """
+
+    def __init__(self, kind: str, name: str, known: list[str] | tuple[str, ...]) -> None:
+        self.kind = kind
+        self.name = name
+        self.known = sorted(known)
+        super().__init__(f"unknown {kind} {name!r}; known: {', '.join(self.known)}")
+
+
+class PhysicsError(RotError):
+    """A physical model has no solution for its input (e.g. the soil cannot bear a load)."""
+
+
+class SimulationDiverged(RotError):
+    """A simulation produced non-finite or exploding states."""
