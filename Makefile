@@ -1,0 +1,26 @@
+# rot_ros: `make demo` runs the main job, `make test` the tests; both install into .venv first.
+VENV ?= .venv
+PY := $(VENV)/bin/python
+
+.PHONY: install test test-all lint demo bench clean
+
+install:
+	@bash tools/install.sh
+
+test: install
+	$(PY) -m pytest -q -m "not slow" test
+
+test-all: install
+	$(PY) -m pytest -q test
+
+lint: install
+	$(VENV)/bin/ruff check .
+
+demo: install
+	$(VENV)/bin/rot evaluate --rover exomars --scenario all
+
+bench: install
+	$(PY) benchmarks/bench_terramech.py --json
+
+clean:
+	rm -rf build

@@ -1,0 +1,10 @@
+# Progress of an optimization after one generation.
+
+uint32 generation
+# Evaluations (design x scenario) completed so far, the nominal's included.
+uint32 evaluations
+uint32 pareto_size
+# Best value of each nominal-normalised objective ("<scenario>.<name>"); 1 = nominal, lower = better.
+string[] objective_names
+float64[] best_normalised
+float64 hypervolume

@@ -1,0 +1,15 @@
+# Heartbeat of a sim node, published latched so that optimizers discover it.
+
+string STATE_IDLE=idle
+string STATE_BUSY=busy
+string STATE_STOPPING=stopping
+
+builtin_interfaces/Time stamp
+# Fully qualified node name and the name of its Evaluate action server.
+string node_name
+string action_name
+string scenario
+uint32 worker
+string state
+# Evaluations served since start.
+uint32 evaluations

@@ -1,0 +1,16 @@
+# Fallback tf2_msgs (TFMessage only), built by tools/install.sh where no tf2_msgs is installed,
+# e.g. with the PyPI ROS 2 wheels. COLCON_IGNORE keeps colcon from shadowing the real package.
+cmake_minimum_required(VERSION 3.8)
+project(tf2_msgs)
+
+find_package(ament_cmake REQUIRED)
+find_package(rosidl_default_generators REQUIRED)
+find_package(geometry_msgs REQUIRED)
+
+rosidl_generate_interfaces(${PROJECT_NAME}
+  "msg/TFMessage.msg"
+  DEPENDENCIES geometry_msgs
+)
+
+ament_export_dependencies(rosidl_default_runtime)
+ament_package()
