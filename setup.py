@@ -39,6 +39,8 @@ setup(
     entry_points={
         "console_scripts": [
             "rot = rot_ros.cli:main",
+            "sim_node = rot_ros.sim_node:main",
+            "optimizer_node = rot_ros.optimizer_node:main",
         ],
     },
 )

@@ -14,6 +14,10 @@ from rot_ros.errors import RotError
 # ``func`` (taking the parsed namespace, returning an exit code).
 COMMAND_MODULES: tuple[str, ...] = (
     "rot_ros.commands.terramech",
+    "rot_ros.commands.terrain",
+    "rot_ros.commands.scenarios",
+    "rot_ros.commands.evaluate",
+    "rot_ros.commands.rover",
 )
 
 EXIT_USAGE = 2
@@ -56,6 +60,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     except KeyboardInterrupt:
         print(f"rot {args.command}: interrupted", file=sys.stderr)
         return 130
+    except BrokenPipeError:
+        # the reader (e.g. `| head`) went away: not an error of ours
+        sys.stdout = None
+        return 0
 
 
 if __name__ == "__main__":

@@ -188,7 +188,7 @@ class Obstacle:
         Raises:
             ConfigError: A non-convex mesh is asked for a moving body.
         """
-        import pybullet  # imported here: pybullet prints a banner on import
+        from rot_ros.bullet import pybullet  # here: importing it costs time
 
         kwargs = {"shapeType": pybullet.GEOM_MESH, "vertices": self.mesh.vertices.tolist()}
         if self.is_convex:

@@ -52,7 +52,7 @@ class HeightfieldArgs:
 
     def shape_kwargs(self) -> dict:
         """Keyword arguments of ``pybullet.createCollisionShape``, ``shapeType`` included."""
-        import pybullet  # imported here: pybullet prints a banner on import
+        from rot_ros.bullet import pybullet  # here: importing it costs time
 
         return {
             "shapeType": pybullet.GEOM_HEIGHTFIELD,

@@ -1,0 +1,114 @@
+"""``rot evaluate``: simulate one design in one or all scenarios and print its objectives."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+from pathlib import Path
+
+from rot_ros.config import Fields, check_number, read_yaml_mapping
+from rot_ros.errors import ConfigError
+from rot_ros.rovers import get_concept
+from rot_ros.scenario.loader import load_scenario, scenario_files
+from rot_ros.sim.evaluate import evaluate
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    """Add the ``evaluate`` subcommand."""
+    parser = subparsers.add_parser(
+        "evaluate",
+        help="simulate one design in scenarios and print its objectives",
+        description="Simulate one rover design in one scenario (or all) and print the rover's "
+                    "figures and each scenario's status, objectives and metrics.")
+    parser.add_argument("--rover", default="exomars",
+                        help="concept: exomars, rocker_bogie or a template YAML path "
+                             "(default: exomars)")
+    parser.add_argument("--set", dest="assignments", action="append", default=[],
+                        metavar="NAME=VALUE", help="set a design parameter (repeatable)")
+    parser.add_argument("--design", metavar="FILE.yaml",
+                        help="YAML file with 'parameters: {name: value}' (and optionally "
+                             "'rover:'); --set overrides it")
+    parser.add_argument("--scenario", default="all",
+                        help="scenario id (A..G), scenario file, or 'all' (default)")
+    parser.add_argument("--json", action="store_true", help="print one JSON object")
+    parser.add_argument("--gui", action="store_true",
+                        help="show the simulation in a PyBullet window (needs a display)")
+    parser.set_defaults(func=run)
+
+
+def parse_assignment(text: str) -> tuple[str, float]:
+    """Split ``NAME=VALUE`` into a name and a finite number."""
+    name, sep, value = text.partition("=")
+    if not sep or not name.strip():
+        raise ConfigError(f"--set takes NAME=VALUE, got {text!r}")
+    try:
+        number = float(value)
+    except ValueError:
+        raise ConfigError(f"--set {name}: {value!r} is not a number") from None
+    if not math.isfinite(number):
+        raise ConfigError(f"--set {name}: value must be finite, got {value!r}")
+    return name.strip(), number
+
+
+def read_design(path: str) -> tuple[str | None, dict[str, float]]:
+    """Read a design file: ``rover`` (optional) and ``parameters``."""
+    fields = Fields(read_yaml_mapping(Path(path)), path)
+    rover = fields.optional_string("rover")
+    values = fields.sub("parameters")
+    parameters = {str(k): check_number(v, f"{path}: parameters.{k}")
+                  for k, v in values.data.items()}
+    fields.reject_unknown()
+    return rover, parameters
+
+
+def run(args: argparse.Namespace) -> int:
+    """Run ``rot evaluate``."""
+    rover = args.rover
+    parameters: dict[str, float] = {}
+    if args.design:
+        design_rover, parameters = read_design(args.design)
+        rover = design_rover or rover
+    for assignment in args.assignments:
+        name, value = parse_assignment(assignment)
+        parameters[name] = value
+    concept = get_concept(rover)
+    values = concept.validate(parameters)
+    model = concept.build(values)
+    if args.scenario == "all":
+        scenarios = [load_scenario(path) for _, path in sorted(scenario_files().items())]
+    else:
+        scenarios = [load_scenario(args.scenario)]
+    results = {}
+    for scenario in scenarios:
+        result = evaluate(concept, values, scenario, gui=args.gui)
+        results[scenario.id] = result.to_dict()
+        if not args.json:
+            print(_line(scenario.id, result.to_dict()), flush=True)
+    summary = {
+        "concept": model.concept,
+        "parameters": values,
+        "mass_kg": model.mass_kg,
+        "com_height_m": model.com_height_m,
+        "track_m": model.track_m,
+        "wheelbase_m": model.wheelbase_m,
+        "ground_clearance_m": model.ground_clearance_m,
+    }
+    if args.json:
+        json.dump({"rover": summary, "scenarios": results}, sys.stdout, indent=2)
+        print()
+    else:
+        print(f"rover {model.concept}: mass {model.mass_kg:.1f} kg, COM height "
+              f"{model.com_height_m:.3f} m, track {model.track_m:.3f} m, wheelbase "
+              f"{model.wheelbase_m:.3f} m, clearance {model.ground_clearance_m:.3f} m")
+    failed = [sid for sid, r in results.items() if r["status"] != "ok"]
+    return 1 if failed else 0
+
+
+def _line(scenario_id: str, result: dict) -> str:
+    objectives = ", ".join(f"{k} {v:.4g}" for k, v in result["objectives"].items())
+    status = result["status"] if result["status"] == "ok" else \
+        f"{result['status']}: {result['message']}"
+    return (f"{scenario_id}: {status}  [{objectives}]  "
+            f"({result['sim_time_s']:.1f} s simulated in {result['wall_time_s']:.2f} s)")

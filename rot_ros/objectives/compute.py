@@ -1,0 +1,85 @@
+"""Objective values of one run, computed from its trace (definitions in ``definitions``)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from rot_ros.objectives.definitions import OBJECTIVES
+from rot_ros.objectives.stability import stability_margin_deg
+from rot_ros.rovers import RoverModel
+from rot_ros.sim.kinematics import rotate_inverse
+from rot_ros.sim.trace import Trace
+
+
+def average_power(trace: Trace) -> float:
+    """Time mean of the positive mechanical power of all drive joints [W]."""
+    torque = trace.stack("drive_torques")
+    speed = trace.stack("drive_speeds")
+    return float(np.mean(np.sum(np.maximum(torque * speed, 0.0), axis=1)))
+
+
+def accumulated_sinkage(trace: Trace) -> float:
+    """Time mean of the sum over wheels of the sinkage [m]."""
+    return float(np.mean(np.sum(trace.stack("sinkage"), axis=1)))
+
+
+def stability_along_run(trace: Trace) -> float:
+    """Minimum static stability margin angle over the run [deg]."""
+    return min(stability_margin_deg(s.contact_points, s.com, s.gravity) for s in trace.samples)
+
+
+def traveled_distance(trace: Trace) -> float:
+    """Distance along the start heading from the first to the last sample [m]."""
+    first, last = trace.samples[0], trace.samples[-1]
+    forward = _yaw_heading(first.base_orientation)
+    step = last.base_position[:2] - first.base_position[:2]
+    return float(step @ forward)
+
+
+def _yaw_heading(quaternion: np.ndarray) -> np.ndarray:
+    """Horizontal unit vector of the body's x axis."""
+    x, y, z, w = quaternion
+    forward = np.array([1.0 - 2.0 * (y * y + z * z), 2.0 * (x * y + z * w)])
+    return forward / max(np.linalg.norm(forward), 1e-12)
+
+
+def attitude_path(trace: Trace) -> float:
+    """Integral of the body's roll-pitch angular speed [rad]."""
+    rates = np.array([rotate_inverse(s.base_orientation, s.base_angular_velocity)
+                      for s in trace.samples])
+    roll_pitch = np.hypot(rates[:, 0], rates[:, 1])
+    return float(np.sum(roll_pitch) * trace.sample_interval)
+
+
+def compute_objectives(names: tuple[str, ...] | list[str], trace: Trace, model: RoverModel
+                       ) -> dict[str, float]:
+    """Compute the named objectives of a run.
+
+    Args:
+        names: Objective names (keys of :data:`OBJECTIVES`).
+        trace: The run's trace (tilt runs carry their tip-over angles in ``metrics``).
+        model: The rover that ran.
+
+    Returns:
+        Objective name -> value in its unit.
+    """
+    values: dict[str, float] = {}
+    for name in names:
+        if name not in OBJECTIVES:
+            raise KeyError(name)
+        if name == "overall_mass":
+            values[name] = float(model.mass_kg)
+        elif name == "average_power":
+            values[name] = average_power(trace)
+        elif name == "accumulated_sinkage":
+            values[name] = accumulated_sinkage(trace)
+        elif name == "stability":
+            tilt = [trace.metrics[k] for k in ("tip_angle_lateral_deg",
+                                                "tip_angle_longitudinal_deg")
+                    if k in trace.metrics]
+            values[name] = min(tilt) if tilt else stability_along_run(trace)
+        elif name == "traveled_distance":
+            values[name] = traveled_distance(trace)
+        elif name == "attitude_path":
+            values[name] = attitude_path(trace)
+    return values

@@ -1,0 +1,69 @@
+"""The objectives a scenario can yield: names, units, and what the optimizer minimizes.
+
+Every objective is reported in its physical unit, positive. The optimizer minimizes
+those with sense ``minimize`` and maximizes those with sense ``maximize`` (see
+:mod:`rot_ros.optimize` for how both become minimized, nominal-normalised values).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from enum import StrEnum
+
+
+class Sense(StrEnum):
+    """Whether a lower or a higher value is better."""
+
+    MINIMIZE = "minimize"
+    MAXIMIZE = "maximize"
+
+
+@dataclass(frozen=True)
+class ObjectiveInfo:
+    """Documentation of one objective.
+
+    Attributes:
+        name: Name used in scenario files, results and messages (snake_case).
+        unit: Physical unit of the value.
+        sense: What is better.
+        definition: Exact definition of the value.
+    """
+
+    name: str
+    unit: str
+    sense: Sense
+    definition: str
+
+
+OBJECTIVES: dict[str, ObjectiveInfo] = {
+    info.name: info
+    for info in (
+        ObjectiveInfo(
+            "overall_mass", "kg", Sense.MINIMIZE,
+            "sum of the part masses (primitives with real densities) and the additional masses "
+            "of drive, steering/deployment joints and cabling"),
+        ObjectiveInfo(
+            "average_power", "W", Sense.MINIMIZE,
+            "time mean over the command phase of sum over drive joints of max(0, torque x "
+            "angular speed): the mechanical power the drive motors deliver"),
+        ObjectiveInfo(
+            "accumulated_sinkage", "m", Sense.MINIMIZE,
+            "time mean over the command phase of the sum over wheels of the sinkage, the depth "
+            "of the wheel's lowest point below the undisturbed soil surface (the depth of the "
+            "tracks; wheels in a rut count the rut's depth too)"),
+        ObjectiveInfo(
+            "stability", "deg", Sense.MAXIMIZE,
+            "tilt scenarios: the smaller of the lateral and longitudinal tip-over angles of the "
+            "table; drive scenarios: the minimum over the run of the static stability margin "
+            "angle, the smallest rotation about an edge of the wheels' support polygon that "
+            "brings the centre of mass above that edge"),
+        ObjectiveInfo(
+            "traveled_distance", "m", Sense.MAXIMIZE,
+            "horizontal distance of the body from its position at the start of the command "
+            "phase to its position at the end, along the commanded heading"),
+        ObjectiveInfo(
+            "attitude_path", "rad", Sense.MINIMIZE,
+            "integral over the command phase of the body's roll-pitch angular speed, "
+            "sqrt(w_x^2 + w_y^2) in the body frame: how much roll and pitch it goes through"),
+    )
+}

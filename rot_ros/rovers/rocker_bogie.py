@@ -1,0 +1,157 @@
+"""Rocker-bogie rover (MER/MSL type): per side a rocker and a bogie, rockers differential-linked.
+
+Layout (base frame at the body box centre, x forward, y left, z up):
+
+* the rocker pivots lie at ``x = 0`` (under the body's centre of mass, so the body load
+  passes straight into them), ``y = +-track / 2``, ``z = -suspension_to_box_cm``;
+* wheel axles are ``rocker_pivot_height`` below the rocker pivots;
+* each rocker is two straight arms: forward ``rocker_front_length`` to the top of the
+  front wheel leg, rearward ``rocker_rear_length`` to the bogie pivot; leg tops and the
+  bogie pivot sit ``wheel_radius + 0.08 m`` above the axles (0.08 m for the actuator
+  above the tyre, as on the nominal ExoMars leg);
+* each bogie pivots at its centre and carries the middle wheel at ``+bogie_length / 2``
+  and the rear wheel at ``-bogie_length / 2``;
+* front and rear wheels steer (corner steering), middle wheels do not;
+* the two rocker pivots are coupled by a differential, so they turn opposite ways and the
+  body takes their mean pitch: gear pair ``(rocker_left_pivot, rocker_right_pivot, 1)``
+  (PyBullet ``JOINT_GEAR`` holds ``dq_a + gearRatio dq_b = 0``, so opposite rotation is
+  ``gearRatio = +1``; -1 would lock the rockers together). A fixed transverse pivot tube
+  under the body carries both pivots.
+
+So the wheelbase is ``rocker_front_length + rocker_rear_length + bogie_length / 2`` and the
+base stands ``wheel_radius + rocker_pivot_height + suspension_to_box_cm`` above the
+ground. With the nominal ``rocker_front_length = 2 x rocker_rear_length`` and a centred
+bogie pivot, the six wheels share the load equally.
+
+Masses: as the ExoMars concept (same body, wheels, legs, beams), with ROT Table 2 mapped
+as: drive joints at the six hubs; "front bogie cables and electronics" (x2) on the
+rockers, at their pivots; "transversal bogie cables and electronics" (x1) at the
+differential, in the middle of the pivot tube; "deployment and steering joints" (x6) at
+the six leg tops (the middle legs fold for stowage too). Pivot limits: rockers +-0.5 rad,
+bogies +-0.8 rad.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+
+from rot_ros.rovers.additional_masses import (
+    FRONT_BOGIE_ELECTRONICS,
+    TRANSVERSAL_BOGIE_ELECTRONICS,
+)
+from rot_ros.rovers.analysis import analyse
+from rot_ros.rovers.assembly import BODY_BOX, RoverAssembly
+from rot_ros.rovers.concept import RoverConcept, parameter_table
+from rot_ros.rovers.model import WHEEL_ORDER, RoverModel, WheelJoints
+from rot_ros.rovers.parameter import Parameter
+from rot_ros.rovers.parts import beam_section
+from rot_ros.rovers.urdf import Joint
+
+LEG_ABOVE_TYRE = 0.08
+"""Height of the leg tops and bogie pivots above the top of the tyre [m]."""
+
+ROCKER_LIMIT = 0.5
+"""Rocker travel either way [rad]."""
+
+BOGIE_LIMIT = 0.8
+"""Bogie travel either way relative to its rocker [rad]."""
+
+DIFFERENTIAL_RATIO = 1.0
+"""PyBullet ``gearRatio`` between the rocker pivots: opposite rotation (dq_a + dq_b = 0)."""
+
+SIDES = (("left", 1), ("right", -1))
+
+
+class RockerBogieConcept(RoverConcept):
+    """Rocker-bogie with a differential, six driven wheels, four steered corners."""
+
+    name = "rocker_bogie"
+    description = "MER/MSL-type rocker-bogie: rockers linked by a differential, bogies at the rear"
+    parameters = parameter_table(
+        Parameter("rocker_front_length", 0.70, 0.42, 0.98, "m",
+                  "rocker pivot to the front wheel axle, along x"),
+        Parameter("rocker_rear_length", 0.35, 0.21, 0.49, "m",
+                  "rocker pivot to the bogie pivot, along x"),
+        Parameter("bogie_length", 0.60, 0.36, 0.84, "m",
+                  "middle to rear wheel axle, along x (bogie pivot at the centre)"),
+        Parameter("rocker_pivot_height", 0.33, 0.22, 0.46, "m",
+                  "rocker pivot above the wheel axles"),
+        Parameter("wheel_radius", 0.125, 0.075, 0.175, "m", "wheel outer radius"),
+        Parameter("wheel_width", 0.10, 0.06, 0.14, "m", "wheel width along its axle"),
+        Parameter("vehicle_track", 1.0, 0.6, 1.4, "m",
+                  "left to right wheel centre, along y"),
+        Parameter("suspension_to_box_cm", 0.3, 0.2, 0.42, "m",
+                  "rocker pivot plane up to the centre of mass of the body box"),
+    )
+
+    def build(self, values: Mapping[str, object] | None = None) -> RoverModel:
+        """Build the rover of a design (see :meth:`RoverConcept.build`)."""
+        p = self.validate(values)
+        track, radius, width = p["vehicle_track"], p["wheel_radius"], p["wheel_width"]
+        front, rear, bogie_length = (
+            p["rocker_front_length"], p["rocker_rear_length"], p["bogie_length"]
+        )
+        pivot_height = p["rocker_pivot_height"]
+        leg = radius + LEG_ABOVE_TYRE
+        z_pivot = -p["suspension_to_box_cm"]
+        drop = leg - pivot_height  # leg tops and bogie pivot relative to the rocker pivot
+
+        rover = RoverAssembly(self.name)
+        rover.add_link("base_link")
+        rover.add_solid("base_link", (0.0, 0.0, 0.0),
+                        (BODY_BOX.length, BODY_BOX.width, BODY_BOX.height), BODY_BOX.mass,
+                        "body_box", "body")
+
+        rover.add_link("suspension_frame")
+        rover.add_joint(Joint("suspension_frame_mount", "fixed", "base_link", "suspension_frame"))
+        arm_width = max(beam_section(math.hypot(front, drop)).width,
+                        beam_section(math.hypot(rear, drop)).width)
+        tube_half = track / 2 - arm_width / 2
+        tube = rover.add_beam("suspension_frame", (0.0, -tube_half, z_pivot),
+                              (0.0, tube_half, z_pivot), "suspension_frame")
+        hanger_bottom = z_pivot + tube.depth / 2
+        if hanger_bottom < -BODY_BOX.height / 2:
+            rover.add_beam("suspension_frame", (0.0, 0.0, -BODY_BOX.height / 2),
+                           (0.0, 0.0, hanger_bottom), "suspension_frame")
+        rover.add_point_mass("suspension_frame", (0.0, 0.0, z_pivot),
+                             TRANSVERSAL_BOGIE_ELECTRONICS.mass,
+                             "transversal_bogie_cables_electronics")
+
+        legs: dict[str, WheelJoints] = {}
+        for side_name, side in SIDES:
+            rocker, bogie = f"rocker_{side_name}", f"bogie_{side_name}"
+            rover.add_link(rocker)
+            rover.add_passive_pivot(f"{rocker}_pivot", "suspension_frame", rocker,
+                                    (0.0, side * track / 2, z_pivot), (0.0, 1.0, 0.0),
+                                    ROCKER_LIMIT)
+            rover.add_beam(rocker, (0.0, 0.0, 0.0), (front, 0.0, drop), "rockers")
+            rover.add_beam(rocker, (0.0, 0.0, 0.0), (-rear, 0.0, drop), "rockers")
+            rover.add_point_mass(rocker, (0.0, 0.0, 0.0), FRONT_BOGIE_ELECTRONICS.mass,
+                                 "front_bogie_cables_electronics")
+            legs[f"front_{side_name}"] = rover.add_wheel_leg(
+                rocker, f"front_{side_name}", (front, 0.0, drop), side, radius, width, leg,
+                steered=True,
+            )
+            rover.add_link(bogie)
+            rover.add_passive_pivot(f"{bogie}_pivot", rocker, bogie, (-rear, 0.0, drop),
+                                    (0.0, 1.0, 0.0), BOGIE_LIMIT)
+            rover.add_beam(bogie, (-bogie_length / 2, 0.0, 0.0), (bogie_length / 2, 0.0, 0.0),
+                           "bogies")
+            for position, x, steered in (("middle", bogie_length / 2, False),
+                                         ("rear", -bogie_length / 2, True)):
+                wheel = f"{position}_{side_name}"
+                legs[wheel] = rover.add_wheel_leg(bogie, wheel, (x, 0.0, 0.0), side, radius,
+                                                  width, leg, steered)
+
+        robot = rover.robot()
+        return analyse(
+            self.name,
+            p,
+            robot.to_xml(),
+            [legs[name] for name in WHEEL_ORDER],
+            ["rocker_left_pivot", "rocker_right_pivot", "bogie_left_pivot", "bogie_right_pivot"],
+            [("rocker_left_pivot", "rocker_right_pivot", DIFFERENTIAL_RATIO)],
+            base_height=radius + pivot_height + p["suspension_to_box_cm"],
+            mass_breakdown=rover.mass_breakdown,
+        )

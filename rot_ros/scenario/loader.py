@@ -1,0 +1,211 @@
+"""Read scenario files (``scenarios/*.yaml``) into :class:`~rot_ros.scenario.model.Scenario`.
+
+A scenario is named by its id (``A`` .. ``G``, case-insensitive) or by the path of a
+YAML file. Every YAML file directly in a scenarios folder is a scenario; a user adds one
+by adding a file there or to a folder listed in ``ROT_SCENARIOS_PATH``.
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+from rot_ros.config import Fields, read_yaml_mapping
+from rot_ros.errors import ConfigError, UnknownNameError
+from rot_ros.objectives import OBJECTIVES
+from rot_ros.paths import share_folder
+from rot_ros.scenario.model import (
+    DriveSpec,
+    ObstacleSpec,
+    ReliefSpec,
+    Scenario,
+    ScenarioKind,
+    SimSettings,
+    TerrainType,
+    TiltSpec,
+)
+
+SCENARIOS_PATH_ENV = "ROT_SCENARIOS_PATH"
+RELIEF_GENERATORS = ("flat", "undulating", "staggered_steps", "ramp", "file")
+WHEEL_NAMES = ("front_left", "front_right", "middle_left", "middle_right", "rear_left",
+               "rear_right")
+TILT_AXES = ("lateral", "longitudinal")
+
+
+def scenario_folders() -> list[Path]:
+    """Folders holding scenario files: ``ROT_SCENARIOS_PATH`` entries, then the shipped one."""
+    folders = [Path(p) for p in os.environ.get(SCENARIOS_PATH_ENV, "").split(os.pathsep) if p]
+    shipped = share_folder("scenarios")
+    if shipped is not None:
+        folders.append(shipped)
+    return [folder for folder in folders if folder.is_dir()]
+
+
+def scenario_files() -> dict[str, Path]:
+    """Map each scenario id to its file (the first folder wins)."""
+    files: dict[str, Path] = {}
+    for folder in scenario_folders():
+        for path in sorted(folder.glob("*.yaml")):
+            scenario_id = str(read_yaml_mapping(path).get("id", path.stem))
+            files.setdefault(scenario_id.upper(), path)
+    return files
+
+
+def list_scenarios() -> list[Scenario]:
+    """Load every known scenario, sorted by id."""
+    return [parse_scenario(path) for _, path in sorted(scenario_files().items())]
+
+
+def load_scenario(name: str | Path) -> Scenario:
+    """Load a scenario by id or file path.
+
+    Args:
+        name: ``"A"`` .. ``"G"`` (or another id of a scenarios folder), or a YAML path.
+
+    Returns:
+        The scenario.
+
+    Raises:
+        UnknownNameError: No scenario has that id.
+        ConfigError: The file is missing or malformed.
+    """
+    text = str(name)
+    if text.endswith((".yaml", ".yml")) or os.sep in text:
+        return parse_scenario(Path(text))
+    files = scenario_files()
+    if text.upper() not in files:
+        raise UnknownNameError("scenario", text, list(files))
+    return parse_scenario(files[text.upper()])
+
+
+def parse_scenario(path: Path) -> Scenario:
+    """Parse and check one scenario file.
+
+    Args:
+        path: The YAML file.
+
+    Returns:
+        The scenario.
+
+    Raises:
+        ConfigError: Missing file, malformed YAML, wrong types, unknown or missing fields.
+    """
+    top = Fields(read_yaml_mapping(path), str(path))
+    scenario_id = top.string("id")
+    kind = ScenarioKind(top.string("kind", "drive", choices=[k.value for k in ScenarioKind]))
+
+    terrain_fields = top.sub("terrain")
+    terrain = TerrainType(terrain_fields.string("type", choices=[t.value for t in TerrainType]))
+    soil = terrain_fields.optional_string("soil")
+    if terrain is TerrainType.DEFORMABLE:
+        soil = soil or "default"
+    friction = terrain_fields.number("friction", 0.8, low=0.0, high=5.0)
+    relief = _relief(terrain_fields.sub("relief"))
+    terrain_fields.reject_unknown()
+
+    obstacles = tuple(_obstacle(Fields(item, f"{path}: obstacles[{i}]"))
+                      for i, item in enumerate(top.sequence("obstacles", [])))
+    drive = _drive(top.sub("drive")) if top.has("drive") else top.raw("drive")
+    tilt = _tilt(top.sub("tilt")) if top.has("tilt") else top.raw("tilt")
+    if kind is ScenarioKind.DRIVE and drive is None:
+        raise ConfigError(f"{path}: a drive scenario needs a 'drive' section")
+    if kind is ScenarioKind.TILT and tilt is None:
+        raise ConfigError(f"{path}: a tilt scenario needs a 'tilt' section")
+    sim = _sim(top.sub("sim", {}))
+
+    objectives = tuple(top.sequence("objectives"))
+    for objective in objectives:
+        if objective not in OBJECTIVES:
+            raise UnknownNameError("objective", str(objective), list(OBJECTIVES))
+    scenario = Scenario(
+        id=scenario_id,
+        name=top.string("name", scenario_id),
+        description=str(top.raw("description", "")).strip(),
+        kind=kind,
+        terrain=terrain,
+        soil=soil,
+        friction=friction,
+        relief=relief,
+        obstacles=obstacles,
+        drive=drive,
+        tilt=tilt,
+        sim=sim,
+        objectives=objectives,
+        source=str(path),
+    )
+    top.reject_unknown()
+    return scenario
+
+
+def _relief(fields: Fields) -> ReliefSpec:
+    generator = fields.string("generator", choices=RELIEF_GENERATORS)
+    component = fields.optional_string("component")
+    if generator == "file" and component is None:
+        raise ConfigError(f"{fields.where}: a 'file' relief needs 'component'")
+    options = {key: value for key, value in fields.data.items()
+               if key not in ("generator", "component")}
+    for key, value in options.items():
+        if isinstance(value, bool) or not isinstance(value, int | float | list):
+            raise ConfigError(f"{fields.where}: '{key}' must be a number, got {value!r}")
+    return ReliefSpec(generator=generator, options=options, component=component)
+
+
+def _obstacle(fields: Fields) -> ObstacleSpec:
+    rock = fields.sub("rock") if fields.has("rock") else None
+    mesh = fields.optional_string("mesh")
+    if (rock is None) == (mesh is None):
+        raise ConfigError(f"{fields.where}: give exactly one of 'rock' or 'mesh'")
+    spec = ObstacleSpec(
+        wheel=fields.string("wheel", choices=WHEEL_NAMES),
+        ahead=fields.number("ahead", low=-5.0, high=20.0),
+        lateral=fields.number("lateral", 0.0, low=-2.0, high=2.0),
+        embed=fields.number("embed", 0.0, low=0.0, high=1.0),
+        yaw_deg=fields.number("yaw_deg", 0.0, low=-360.0, high=360.0),
+        mesh=mesh,
+        rock_height=rock.number("height", positive=True, high=2.0) if rock else None,
+        rock_seed=rock.integer("seed", 0, low=0) if rock else 0,
+        rock_width=rock.optional_number("width", positive=True, high=3.0) if rock else None,
+    )
+    if rock is not None:
+        rock.reject_unknown()
+    fields.reject_unknown()
+    return spec
+
+
+def _drive(fields: Fields) -> DriveSpec:
+    spec = DriveSpec(speed=fields.number("speed", positive=True, high=2.0),
+                     duration=fields.number("duration", positive=True, high=600.0))
+    fields.reject_unknown()
+    return spec
+
+
+def _tilt(fields: Fields) -> TiltSpec:
+    axes = tuple(fields.sequence("axes", list(TILT_AXES)))
+    for axis in axes:
+        if axis not in TILT_AXES:
+            raise ConfigError(f"{fields.where}: axis {axis!r}; allowed: {', '.join(TILT_AXES)}")
+    spec = TiltSpec(
+        start_deg=fields.number("start_deg", 20.0, low=0.0, high=80.0),
+        rate_deg_s=fields.number("rate_deg_s", 5.0, positive=True, high=45.0),
+        max_deg=fields.number("max_deg", 75.0, low=1.0, high=89.0),
+        lift_fraction=fields.number("lift_fraction", 0.02, positive=True, high=0.5),
+        axes=axes,
+        lock_suspension=fields.boolean("lock_suspension", False),
+    )
+    if spec.max_deg <= spec.start_deg:
+        raise ConfigError(f"{fields.where}: 'max_deg' must exceed 'start_deg'")
+    fields.reject_unknown()
+    return spec
+
+
+def _sim(fields: Fields) -> SimSettings:
+    defaults = SimSettings()
+    spec = SimSettings(
+        time_step=fields.number("time_step", defaults.time_step, positive=True, high=0.05),
+        solver_iterations=fields.integer("solver_iterations", defaults.solver_iterations, low=1),
+        settle_time=fields.number("settle_time", defaults.settle_time, low=0.0, high=30.0),
+        gravity=fields.number("gravity", defaults.gravity, positive=True, high=30.0),
+        sample_every=fields.integer("sample_every", defaults.sample_every, low=1),
+    )
+    fields.reject_unknown()
+    return spec

@@ -1,0 +1,337 @@
+"""Run a scenario with one rover design and record its trace.
+
+Drive scenarios settle the rover with its wheels braked, then command every drive joint
+to the scenario's speed for its duration. Tilt scenarios (the tilt table) rotate gravity
+about the rover's heading, then about its lateral axis (nose down and nose up), which
+is the same as tilting a rigid plane under a braked rover held by a low stop at its
+downhill wheels; the tip-over angle is the table angle at which the uphill wheels carry
+(almost) nothing.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+
+import numpy as np
+
+from rot_ros.bullet import pybullet
+from rot_ros.errors import SimulationDiverged
+from rot_ros.rovers import RoverModel
+from rot_ros.scenario.model import Scenario, ScenarioKind, TerrainType, TiltSpec
+from rot_ros.sim.kinematics import normalize_rows, rotate
+from rot_ros.sim.soft_soil import SoftSoilContact
+from rot_ros.sim.trace import Sample, Trace
+from rot_ros.sim.world import World
+from rot_ros.terrain import ComponentsDB
+from rot_ros.terramechanics import get_soil
+
+Observer = Callable[[Sample], None]
+StopRequest = Callable[[], bool]
+
+# A state beyond these is an exploding simulation, not a rover.
+MAX_SPEED = 30.0  # [m/s]
+MAX_SPIN = 300.0  # [rad/s]
+MAX_DEPTH_BELOW_GROUND = 2.0  # [m]
+# Height of the stop at the downhill wheels of the tilt table, per wheel radius.
+STOP_HEIGHT_PER_RADIUS = 0.15
+STOP_THICKNESS = 0.05  # [m]
+STOP_GAP = 0.002  # [m]
+# Time [s] over which the table reaches its start angle.
+TILT_RAMP_TIME = 1.0
+
+
+class RunCancelledError(Exception):
+    """The caller asked the run to stop."""
+
+
+class Recorder:
+    """Samples the state of a world and checks it for divergence.
+
+    Args:
+        world: The world of the run.
+        soft: The soft-soil contact, or None on rigid ground.
+    """
+
+    def __init__(self, world: World, soft: SoftSoilContact | None) -> None:
+        self.world = world
+        self.soft = soft
+        client = world.client
+        body = world.rover.body
+        self.n_links = client.getNumJoints(body)
+        self.all_links = list(range(self.n_links))
+        self.radius = np.array([w.radius for w in world.model.wheels])
+        self.wheel_row = {link: i for i, link in enumerate(world.rover.wheel_links)}
+        self.gravity = np.array([0.0, 0.0, -world.scenario.sim.gravity])
+
+    def sample(self, time: float) -> Sample:
+        """Read the current state.
+
+        Args:
+            time: Simulated time of the state [s].
+
+        Returns:
+            The sample.
+
+        Raises:
+            SimulationDiverged: Non-finite or exploding states.
+        """
+        p = self.world.client
+        handles = self.world.rover
+        body = handles.body
+        position, orientation = p.getBasePositionAndOrientation(body)
+        linear, angular = p.getBaseVelocity(body)
+        links = p.getLinkStates(body, self.all_links)
+        com_points = np.array([position] + [link[0] for link in links])
+        com = handles.link_masses @ com_points / handles.link_masses.sum()
+        joints = p.getJointStates(body, self.all_links)
+        joint_positions = np.array([state[0] for state in joints])
+        drive_speeds = np.array([joints[j][1] for j in handles.drive_joints])
+        drive_torques = np.array([joints[j][3] for j in handles.drive_joints])
+        wheel_rows = np.array([links[i][4] + links[i][5] for i in handles.wheel_links])
+        wheel_positions = wheel_rows[:, :3]
+        axle = rotate(wheel_rows[:, 3:], handles.wheel_axes)
+        up = -self.gravity / np.linalg.norm(self.gravity)
+        down = normalize_rows(-up + (axle @ up)[:, None] * axle)
+        contact_points = wheel_positions + self.radius[:, None] * down
+        n = len(handles.wheel_links)
+        if self.soft is not None:
+            state = self.soft.state
+            normal_forces = state.normal_force.copy()
+            sinkage = state.sinkage.copy()
+            slip = state.slip.copy()
+            wheel_forces = normal_forces[:, None] * up
+        else:
+            normal_forces = np.zeros(n)
+            wheel_forces = np.zeros((n, 3))
+            for contact in p.getContactPoints(bodyA=body):
+                row = self.wheel_row.get(contact[3])
+                if row is None:
+                    continue
+                normal_forces[row] += contact[9]
+                wheel_forces[row] += (np.multiply(contact[7], contact[9])
+                                      + np.multiply(contact[11], contact[10])
+                                      + np.multiply(contact[13], contact[12]))
+            sinkage = np.zeros(n)
+            slip = np.zeros(n)
+        sample = Sample(
+            time=time,
+            base_position=np.array(position),
+            base_orientation=np.array(orientation),
+            base_linear_velocity=np.array(linear),
+            base_angular_velocity=np.array(angular),
+            com=com,
+            wheel_positions=wheel_positions,
+            contact_points=contact_points,
+            wheel_normal_forces=normal_forces,
+            sinkage=sinkage,
+            slip=slip,
+            drive_torques=drive_torques,
+            drive_speeds=drive_speeds,
+            joint_positions=joint_positions,
+            gravity=self.gravity.copy(),
+            wheel_forces=wheel_forces,
+        )
+        self._check(sample)
+        return sample
+
+    def _check(self, sample: Sample) -> None:
+        values = np.concatenate((sample.base_position, sample.base_orientation,
+                                 sample.base_linear_velocity, sample.base_angular_velocity,
+                                 sample.joint_positions, sample.drive_torques))
+        if not np.all(np.isfinite(values)):
+            raise SimulationDiverged(f"non-finite state at t = {sample.time:.2f} s")
+        speed = float(np.linalg.norm(sample.base_linear_velocity))
+        spin = float(np.linalg.norm(sample.base_angular_velocity))
+        if speed > MAX_SPEED or spin > MAX_SPIN:
+            raise SimulationDiverged(
+                f"exploding state at t = {sample.time:.2f} s: body speed {speed:.3g} m/s, "
+                f"spin {spin:.3g} rad/s")
+        ground = float(self.world.relief.height_at(*sample.base_position[:2])[()])
+        if sample.base_position[2] < ground - MAX_DEPTH_BELOW_GROUND:
+            raise SimulationDiverged(
+                f"the body fell through the ground at t = {sample.time:.2f} s")
+
+
+def simulate(scenario: Scenario, model: RoverModel, components: ComponentsDB, *,
+             observer: Observer | None = None, should_stop: StopRequest | None = None,
+             gui: bool = False) -> Trace:
+    """Simulate one design in one scenario.
+
+    Args:
+        scenario: The scenario.
+        model: The candidate rover.
+        components: Terrain components database.
+        observer: Called with every sample (telemetry, progress).
+        should_stop: Polled at every sample; True cancels the run.
+        gui: Open a PyBullet window instead of DIRECT mode.
+
+    Returns:
+        The trace of the command phase.
+
+    Raises:
+        SimulationDiverged: The simulation exploded.
+        BoggedDownError: A wheel sank deeper than its radius.
+        RunCancelledError: ``should_stop`` returned True.
+    """
+    if scenario.kind is ScenarioKind.TILT:
+        return _tilt_table(scenario, model, components, observer, should_stop, gui)
+    world = World(scenario, model, components, gui=gui)
+    try:
+        return _drive(world, observer, should_stop)
+    finally:
+        world.close()
+
+
+def _soft_contact(world: World) -> SoftSoilContact | None:
+    scenario = world.scenario
+    if scenario.terrain is not TerrainType.DEFORMABLE:
+        return None
+    soil = get_soil(scenario.soil or "default")
+    handles = world.rover
+    return SoftSoilContact(world.client, handles.body, handles.wheel_links, handles.wheel_axes,
+                           world.model, soil, world.relief, scenario.sim.gravity)
+
+
+def _drive(world: World, observer: Observer | None, should_stop: StopRequest | None) -> Trace:
+    scenario = world.scenario
+    assert scenario.drive is not None
+    settings = scenario.sim
+    soft = _soft_contact(world)
+    recorder = Recorder(world, soft)
+    p = world.client
+    settle_steps = round(settings.settle_time / settings.time_step)
+    command_steps = round(scenario.drive.duration / settings.time_step)
+    trace = Trace(sample_interval=settings.sample_every * settings.time_step)
+    for step in range(settle_steps + command_steps):
+        if step == settle_steps:
+            world.drive(scenario.drive.speed)
+        if soft is not None:
+            soft.apply()
+        p.stepSimulation()
+        if (step + 1) % settings.sample_every == 0:
+            sample = recorder.sample((step + 1) * settings.time_step)
+            if step >= settle_steps:
+                trace.samples.append(sample)
+            if observer is not None:
+                observer(sample)
+            if should_stop is not None and should_stop():
+                raise RunCancelledError
+    trace.steps = settle_steps + command_steps
+    trace.sim_time = trace.steps * settings.time_step
+    return trace
+
+
+def _tilt_table(scenario: Scenario, model: RoverModel, components: ComponentsDB,
+                observer: Observer | None, should_stop: StopRequest | None, gui: bool) -> Trace:
+    assert scenario.tilt is not None
+    trace = Trace(sample_interval=scenario.sim.sample_every * scenario.sim.time_step)
+    phases = []
+    if "lateral" in scenario.tilt.axes:
+        phases.append(("lateral", np.array([0.0, -1.0, 0.0])))
+    if "longitudinal" in scenario.tilt.axes:
+        phases += [("nose_down", np.array([1.0, 0.0, 0.0])),
+                   ("nose_up", np.array([-1.0, 0.0, 0.0]))]
+    angles: dict[str, float] = {}
+    clock = 0.0
+    for name, downhill in phases:
+        world = World(scenario, model, components, gui=gui)
+        try:
+            angle, steps, clock = _tilt_phase(world, scenario.tilt, downhill, trace, clock,
+                                              observer, should_stop)
+        finally:
+            world.close()
+        angles[name] = angle
+        trace.steps += steps
+    if "lateral" in angles:
+        trace.metrics["tip_angle_lateral_deg"] = angles["lateral"]
+    if "nose_down" in angles:
+        trace.metrics["tip_angle_nose_down_deg"] = angles["nose_down"]
+        trace.metrics["tip_angle_nose_up_deg"] = angles["nose_up"]
+        trace.metrics["tip_angle_longitudinal_deg"] = min(angles["nose_down"], angles["nose_up"])
+    trace.sim_time = clock
+    return trace
+
+
+def _add_stop(world: World, downhill: np.ndarray) -> list[int]:
+    """Low stops against the downhill wheels, so that they cannot slide."""
+    p = world.client
+    model = world.model
+    wheels = model.wheels
+    radius = max(w.radius for w in wheels)
+    height = STOP_HEIGHT_PER_RADIUS * radius
+    ground = float(world.relief.height_at(0.0, 0.0)[()])
+    base = np.array([0.0, 0.0, ground + model.base_height_m])
+    centres = np.array([w.rest_position for w in wheels]) + base
+    if downhill[1] != 0.0:  # lateral: beside the outer faces of the downhill side
+        side = np.sign(downhill[1])
+        outer = max(side * (c[1] + side * w.width / 2.0) for c, w in zip(centres, wheels,
+                                                                          strict=True))
+        y = side * (outer + STOP_GAP + STOP_THICKNESS / 2.0)
+        length = float(np.ptp(centres[:, 0])) + 4.0 * radius
+        half = (length / 2.0, STOP_THICKNESS / 2.0, height / 2.0)
+        position = (float(centres[:, 0].mean()), float(y), ground + height / 2.0)
+    else:  # longitudinal: in front of (or behind) the treads of the downhill axle
+        side = np.sign(downhill[0])
+        reach = math.sqrt(radius**2 - (radius - height) ** 2)
+        face = max(side * c[0] for c in centres) + reach + STOP_GAP
+        x = side * (face + STOP_THICKNESS / 2.0)
+        width = float(np.ptp(centres[:, 1])) + 4.0 * max(w.width for w in wheels)
+        half = (STOP_THICKNESS / 2.0, width / 2.0, height / 2.0)
+        position = (float(x), 0.0, ground + height / 2.0)
+    shape = p.createCollisionShape(pybullet.GEOM_BOX, halfExtents=half)
+    body = p.createMultiBody(baseMass=0.0, baseCollisionShapeIndex=shape, basePosition=position)
+    p.changeDynamics(body, -1, lateralFriction=world.scenario.friction)
+    return [body]
+
+
+def _tilt_phase(world: World, tilt: TiltSpec, downhill: np.ndarray, trace: Trace, clock: float,
+                observer: Observer | None, should_stop: StopRequest | None
+                ) -> tuple[float, int, float]:
+    """Tilt until the uphill wheels lift; return (angle [deg], steps, clock)."""
+    scenario = world.scenario
+    settings = scenario.sim
+    p = world.client
+    _add_stop(world, downhill)
+    recorder = Recorder(world, None)
+    wheels = world.model.wheels
+    centres = np.array([w.rest_position for w in wheels])
+    # wheels on the downhill edge carry the rover at tip-over; all others lift
+    edge = centres @ downhill
+    uphill = edge < edge.max() - 0.25 * max(w.radius for w in wheels)
+    weight = world.model.mass_kg * settings.gravity
+    dt = settings.time_step
+    settle_steps = round(settings.settle_time / dt)
+    ramp_steps = round(TILT_RAMP_TIME / dt)
+    sweep_steps = math.ceil((tilt.max_deg - tilt.start_deg) / (tilt.rate_deg_s * dt))
+    step = 0
+    angle = 0.0
+    for step in range(settle_steps + ramp_steps + sweep_steps):
+        if step == settle_steps and tilt.lock_suspension:
+            world.lock_suspension()
+        if step < settle_steps:
+            angle = 0.0
+        elif step < settle_steps + ramp_steps:
+            angle = tilt.start_deg * (step - settle_steps + 1) / ramp_steps
+        else:
+            angle = tilt.start_deg + tilt.rate_deg_s * dt * (step - settle_steps - ramp_steps + 1)
+        tilt_rad = math.radians(angle)
+        gravity = settings.gravity * (math.sin(tilt_rad) * downhill
+                                      - math.cos(tilt_rad) * np.array([0.0, 0.0, 1.0]))
+        p.setGravity(*gravity.tolist())
+        recorder.gravity = gravity
+        p.stepSimulation()
+        if (step + 1) % settings.sample_every == 0:
+            sample = recorder.sample(clock + (step + 1) * dt)
+            if step >= settle_steps:
+                trace.samples.append(sample)
+            if observer is not None:
+                observer(sample)
+            if should_stop is not None and should_stop():
+                raise RunCancelledError
+            if step >= settle_steps + ramp_steps and (
+                    sample.wheel_normal_forces[uphill].sum()
+                    < tilt.lift_fraction * weight * math.cos(tilt_rad)):
+                break
+    steps = step + 1
+    return angle, steps, clock + steps * dt

@@ -1,0 +1,278 @@
+"""A PyBullet world holding one rover design in one scenario.
+
+Each evaluation builds a fresh world in its own DIRECT-mode physics client, so results
+do not depend on what ran before in the same process.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import math
+import os
+import tempfile
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from rot_ros.bullet import BulletClient, pybullet, quiet
+from rot_ros.errors import ConfigError
+from rot_ros.rovers import RoverModel
+from rot_ros.rovers.urdf import parse_urdf
+from rot_ros.scenario.model import ObstacleSpec, Scenario, TerrainType
+from rot_ros.terrain import ComponentsDB, Obstacle, Relief, make_rock
+from rot_ros.terrain import generators as relief_generators
+
+# Margin of terrain around the rover's wheels at the start [m].
+_TERRAIN_MARGIN = 0.6
+
+
+@dataclass
+class RoverHandles:
+    """PyBullet indices of one loaded rover.
+
+    Attributes:
+        body: Body unique id.
+        link_index: Link name -> link index (-1 for the base).
+        joint_index: Joint name -> joint index.
+        wheel_links: Link index of each wheel, in the model's wheel order.
+        wheel_axes: (n, 3) drive axis of each wheel in its link frame.
+        drive_joints: Joint index of each drive joint, in wheel order.
+        steer_joints: Joint indices of the steering joints.
+        passive_joints: Joint indices of the passive suspension joints.
+        link_masses: Mass of the base and each link (index 0 = base).
+    """
+
+    body: int
+    link_index: dict[str, int]
+    joint_index: dict[str, int]
+    wheel_links: list[int]
+    wheel_axes: np.ndarray
+    drive_joints: list[int]
+    steer_joints: list[int]
+    passive_joints: list[int]
+    link_masses: np.ndarray = field(default_factory=lambda: np.zeros(0))
+
+
+def build_relief(scenario: Scenario, model: RoverModel, components: ComponentsDB) -> Relief:
+    """Make the scenario's height grid for this candidate.
+
+    Generated reliefs start ``_TERRAIN_MARGIN`` behind the rearmost wheel, so every
+    candidate starts on the same ground; staggered steps are laid under the candidate's
+    own wheel lanes.
+
+    Args:
+        scenario: The scenario.
+        model: The candidate rover.
+        components: Where relief files are found.
+
+    Returns:
+        The relief in world coordinates (the rover starts with its base above x = y = 0).
+    """
+    spec = scenario.relief
+    if spec.generator == "file":
+        assert spec.component is not None
+        options = dict(spec.options)
+        origin = options.pop("origin", None)
+        return components.load_relief(spec.component, origin=tuple(origin) if origin else None,
+                                      **options)
+    options = dict(spec.options)
+    rear_x = min(w.rest_position[0] for w in model.wheels) - model.wheels[0].radius
+    options.setdefault("x_start", rear_x - _TERRAIN_MARGIN)
+    if spec.generator == "staggered_steps":
+        options.setdefault("lane_offsets", [-model.track_m / 2.0, model.track_m / 2.0])
+        options.setdefault("lane_width", max(w.width for w in model.wheels) * 2.5)
+    generator = getattr(relief_generators, spec.generator)
+    try:
+        return generator(**options)
+    except TypeError as error:
+        raise ConfigError(f"{scenario.source}: relief: {error}") from None
+
+
+class World:
+    """The physics client, terrain, obstacles and rover of one evaluation.
+
+    Args:
+        scenario: The scenario.
+        model: The candidate rover.
+        components: Terrain components database.
+        gui: Open a PyBullet window (needs a display) instead of DIRECT mode.
+    """
+
+    def __init__(self, scenario: Scenario, model: RoverModel, components: ComponentsDB,
+                 *, gui: bool = False) -> None:
+        self.scenario = scenario
+        self.model = model
+        with quiet():
+            self.client = BulletClient(connection_mode=pybullet.GUI if gui else pybullet.DIRECT)
+        self.relief = build_relief(scenario, model, components)
+        self.ground_body = -1
+        self.obstacle_bodies: list[int] = []
+        try:
+            self._setup_physics()
+            if scenario.terrain is TerrainType.RIGID:
+                self.ground_body = self._add_ground()
+            self.rover = self._add_rover()
+            self.start_height = float(self.relief.height_at(0.0, 0.0)[()]) \
+                if scenario.terrain is TerrainType.RIGID else 0.0
+            for spec in scenario.obstacles:
+                self.obstacle_bodies.append(self._add_obstacle(spec, components))
+        except BaseException:
+            self.close()
+            raise
+
+    # -- construction ------------------------------------------------------------------------
+    def _setup_physics(self) -> None:
+        p = self.client
+        settings = self.scenario.sim
+        p.setGravity(0.0, 0.0, -settings.gravity)
+        p.setPhysicsEngineParameter(
+            fixedTimeStep=settings.time_step,
+            numSolverIterations=settings.solver_iterations,
+            numSubSteps=0,
+            deterministicOverlappingPairs=1,
+        )
+
+    def _add_ground(self) -> int:
+        p = self.client
+        if np.ptp(self.relief.heights) == 0.0:
+            shape = p.createCollisionShape(pybullet.GEOM_PLANE)
+            position = (0.0, 0.0, float(self.relief.heights.flat[0]))
+        else:
+            args = self.relief.pybullet_heightfield_args()
+            shape = p.createCollisionShape(**args.shape_kwargs())
+            position = tuple(args.base_position)
+        body = p.createMultiBody(baseMass=0.0, baseCollisionShapeIndex=shape,
+                                 basePosition=position)
+        p.changeDynamics(body, -1, lateralFriction=self.scenario.friction, restitution=0.0)
+        return body
+
+    def _add_rover(self) -> RoverHandles:
+        p = self.client
+        model = self.model
+        ground = float(self.relief.height_at(0.0, 0.0)[()])
+        fd, path = tempfile.mkstemp(suffix=".urdf", prefix="rot_rover_")
+        try:
+            with os.fdopen(fd, "w", encoding="utf-8") as handle:
+                handle.write(model.urdf)
+            # merged fixed links and implicit cylinders make the step several times cheaper
+            with quiet():
+                body = p.loadURDF(path, basePosition=(0.0, 0.0, ground + model.base_height_m),
+                                  flags=pybullet.URDF_USE_INERTIA_FROM_FILE
+                                  | pybullet.URDF_USE_IMPLICIT_CYLINDER
+                                  | pybullet.URDF_MERGE_FIXED_LINKS)
+        finally:
+            os.unlink(path)
+        link_index = {p.getBodyInfo(body)[0].decode(): -1}
+        joint_index: dict[str, int] = {}
+        for j in range(p.getNumJoints(body)):
+            info = p.getJointInfo(body, j)
+            joint_index[info[1].decode()] = j
+            link_index[info[12].decode()] = j
+        # axes from the URDF (joint frame = child link frame): PyBullet reports them in the
+        # inertial frame, which differs for links with off-diagonal inertia
+        robot = parse_urdf(model.urdf)
+        handles = RoverHandles(
+            body=body,
+            link_index=link_index,
+            joint_index=joint_index,
+            wheel_links=[link_index[w.link] for w in model.wheels],
+            wheel_axes=np.array([robot.joint(w.drive_joint).axis for w in model.wheels]),
+            drive_joints=[joint_index[w.drive_joint] for w in model.wheels],
+            steer_joints=[joint_index[name] for name in model.steer_joints],
+            passive_joints=[joint_index[name] for name in model.passive_joints],
+        )
+        handles.link_masses = np.array(
+            [p.getDynamicsInfo(body, i)[0] for i in range(-1, p.getNumJoints(body))])
+        friction = self.scenario.friction
+        for link in handles.wheel_links:
+            p.changeDynamics(body, link, lateralFriction=friction, rollingFriction=0.0,
+                             spinningFriction=0.0, restitution=0.0)
+        # passive joints move freely: switch off PyBullet's default velocity motors
+        p.setJointMotorControlArray(body, handles.passive_joints, pybullet.VELOCITY_CONTROL,
+                                    targetVelocities=[0.0] * len(handles.passive_joints),
+                                    forces=[0.0] * len(handles.passive_joints))
+        if handles.steer_joints:
+            p.setJointMotorControlArray(body, handles.steer_joints, pybullet.POSITION_CONTROL,
+                                        targetPositions=[0.0] * len(handles.steer_joints),
+                                        forces=[model.max_steer_torque] *
+                                        len(handles.steer_joints))
+        for name_a, name_b, ratio in model.gear_pairs:
+            constraint = p.createConstraint(
+                body, joint_index[name_a], body, joint_index[name_b], pybullet.JOINT_GEAR,
+                jointAxis=(0.0, 1.0, 0.0), parentFramePosition=(0.0, 0.0, 0.0),
+                childFramePosition=(0.0, 0.0, 0.0))
+            p.changeConstraint(constraint, gearRatio=ratio, maxForce=1.0e5, erp=0.2)
+        self.brake(handles)
+        return handles
+
+    def _add_obstacle(self, spec: ObstacleSpec, components: ComponentsDB) -> int:
+        p = self.client
+        wheel = next((w for w in self.model.wheels if w.name == spec.wheel), None)
+        if wheel is None:
+            raise ConfigError(
+                f"{self.scenario.source}: obstacle wheel {spec.wheel!r} is not a wheel of "
+                f"{self.model.concept}; wheels: {', '.join(w.name for w in self.model.wheels)}")
+        if spec.rock_height is not None:
+            mesh = make_rock(spec.rock_height, spec.rock_seed, width=spec.rock_width)
+        else:
+            assert spec.mesh is not None
+            mesh = components.load_mesh(spec.mesh)
+        obstacle = Obstacle(mesh)
+        x = wheel.rest_position[0] + spec.ahead
+        y = wheel.rest_position[1] + spec.lateral
+        z = float(self.relief.height_at(x, y)[()]) - spec.embed
+        shape = p.createCollisionShape(**obstacle.pybullet_collision_kwargs(static=True))
+        yaw = math.radians(spec.yaw_deg)
+        body = p.createMultiBody(
+            baseMass=0.0, baseCollisionShapeIndex=shape, basePosition=(x, y, z),
+            baseOrientation=p.getQuaternionFromEuler((0.0, 0.0, yaw)))
+        p.changeDynamics(body, -1, lateralFriction=self.scenario.friction, restitution=0.0)
+        return body
+
+    # -- control -----------------------------------------------------------------------------
+    def brake(self, handles: RoverHandles | None = None) -> None:
+        """Hold every drive joint where it is with the full motor torque.
+
+        A position hold, not a zero-speed command: a velocity motor lets the solver's
+        small errors integrate into a slow roll.
+        """
+        h = handles or self.rover
+        p = self.client
+        angles = [state[0] for state in p.getJointStates(h.body, h.drive_joints)]
+        p.setJointMotorControlArray(
+            h.body, h.drive_joints, pybullet.POSITION_CONTROL, targetPositions=angles,
+            forces=[self.model.max_drive_torque] * len(h.drive_joints))
+
+    def drive(self, speed: float, handles: RoverHandles | None = None) -> None:
+        """Command every drive joint to the rim speed ``speed`` [m/s]."""
+        h = handles or self.rover
+        self.drive_wheels([speed / w.radius for w in self.model.wheels], h)
+
+    def drive_wheels(self, wheel_speeds: list[float], handles: RoverHandles | None = None
+                     ) -> None:
+        """Command each drive joint's angular speed [rad/s], within the motor limits."""
+        h = handles or self.rover
+        limit = self.model.max_wheel_speed
+        targets = [max(-limit, min(limit, s)) for s in wheel_speeds]
+        self.client.setJointMotorControlArray(
+            h.body, h.drive_joints, pybullet.VELOCITY_CONTROL, targetVelocities=targets,
+            forces=[self.model.max_drive_torque] * len(h.drive_joints))
+
+    def lock_suspension(self) -> None:
+        """Hold the passive joints where they are (a rigid-ified rover)."""
+        p = self.client
+        h = self.rover
+        if not h.passive_joints:
+            return
+        angles = [state[0] for state in p.getJointStates(h.body, h.passive_joints)]
+        p.setJointMotorControlArray(h.body, h.passive_joints, pybullet.POSITION_CONTROL,
+                                    targetPositions=angles,
+                                    forces=[1.0e6] * len(h.passive_joints))
+
+    def close(self) -> None:
+        """Disconnect the physics client."""
+        client = getattr(self, "client", None)
+        if client is not None:
+            with contextlib.suppress(pybullet.error):
+                client.disconnect()
+            self.client = None

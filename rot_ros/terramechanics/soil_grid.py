@@ -1,0 +1,149 @@
+"""Soil that remembers ruts: a grid of plastic depths for multi-pass traffic."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from rot_ros.errors import ConfigError
+
+
+class SoilGrid:
+    """Plastic rut depth on a regular grid over the terrain's x-y plane.
+
+    Cell ``[iy, ix]`` covers ``x0 + ix cell <= x < x0 + (ix + 1) cell`` and likewise in
+    y; its depth belongs to the cell centre. Depths are read with bilinear
+    interpolation between cell centres (constant within the outer half cell), so a
+    wheel rolling over a rut edge sees a ramp rather than a step.
+
+    Args:
+        origin: World coordinates (x0, y0) of the grid's corner at cell [0, 0] [m].
+        cell: Side of a square cell [m].
+        shape: (ny, nx) number of cells.
+
+    Raises:
+        ConfigError: Non-finite origin, non-positive cell, or a shape that is not two
+            positive integers.
+    """
+
+    def __init__(self, origin: tuple[float, float], cell: float, shape: tuple[int, int]) -> None:
+        try:
+            x0, y0 = (float(value) for value in origin)
+        except (TypeError, ValueError):
+            raise ConfigError(f"grid origin must be two numbers (x, y), got {origin!r}") from None
+        if not (math.isfinite(x0) and math.isfinite(y0)):
+            raise ConfigError(f"grid origin must be finite, got {origin!r}")
+        if isinstance(cell, bool) or not isinstance(cell, int | float):
+            raise ConfigError(f"grid cell must be a number, got {cell!r}")
+        if not math.isfinite(cell) or cell <= 0.0:
+            raise ConfigError(f"grid cell must be positive and finite, got {cell!r}")
+        if (
+            not isinstance(shape, tuple | list)
+            or len(shape) != 2
+            or not all(isinstance(v, int | np.integer) and not isinstance(v, bool) for v in shape)
+            or min(shape) < 1
+        ):
+            raise ConfigError(f"grid shape must be two positive integers (ny, nx), got {shape!r}")
+        self.origin = (x0, y0)
+        self.cell = float(cell)
+        self.shape = (int(shape[0]), int(shape[1]))
+        self._depth = np.zeros(self.shape)
+        self._flat = self._depth.reshape(-1)
+        ny, nx = self.shape
+        # Precomputed for rut_depth_at, per axis (x, y) as columns.
+        self._inv_cell = 1.0 / self.cell
+        self._position_shift = np.array([[-x0 / self.cell - 0.5], [-y0 / self.cell - 0.5]])
+        self._last_centre = np.array([[nx - 1.0], [ny - 1.0]])
+        self._last_low = np.array([[max(nx - 2, 0)], [max(ny - 2, 0)]])
+        self._cells_minus_half = np.array([[nx - 0.5], [ny - 0.5]])
+        step_x, step_y = int(nx > 1), nx * int(ny > 1)
+        self._corner_offsets = np.array([0, step_x, step_y, step_y + step_x])
+
+    @property
+    def rut_depth(self) -> np.ndarray:
+        """Plastic depth of every cell, shape (ny, nx) [m] (read-only view)."""
+        view = self._depth.view()
+        view.flags.writeable = False
+        return view
+
+    def reset(self) -> None:
+        """Forget every rut (virgin soil again)."""
+        self._depth.fill(0.0)
+
+    def rut_depth_at(self, x: ArrayLike, y: ArrayLike) -> np.ndarray:
+        """Rut depth at points, bilinear between cell centres; 0 outside the grid.
+
+        Args:
+            x: World x of each point [m].
+            y: World y of each point [m].
+
+        Returns:
+            Depths [m], with the broadcast shape of x and y.
+        """
+        points = np.stack(np.broadcast_arrays(np.asarray(x, float), np.asarray(y, float)))
+        # Positions in cells from the centre of cell [0, 0], per axis (x, y).
+        position = points * self._inv_cell
+        position += self._position_shift
+        clamped = np.minimum(np.maximum(position, 0.0), self._last_centre)
+        low = np.minimum(clamped.astype(np.intp), self._last_low)
+        fraction = clamped - low
+        corner = low[1] * self.shape[1] + low[0]
+        v00, v01, v10, v11 = self._flat.take(np.add.outer(self._corner_offsets, corner))
+        lower = v00 + fraction[0] * (v01 - v00)
+        upper = v10 + fraction[0] * (v11 - v10)
+        value = lower + fraction[1] * (upper - lower)
+        inside = (position >= -0.5) & (position < self._cells_minus_half)
+        return value * (inside[0] & inside[1])
+
+    def imprint(
+        self,
+        x: ArrayLike,
+        y: ArrayLike,
+        heading: ArrayLike,
+        width: ArrayLike,
+        length: ArrayLike,
+        depth: ArrayLike,
+    ) -> None:
+        """Press wheel footprints into the soil: depth = max(existing, new) inside each.
+
+        A footprint is a rectangle centred at (x, y), ``length`` along the heading and
+        ``width`` across it; a cell belongs to it when its centre lies inside. Every
+        argument is a number or an array over the wheels.
+
+        Args:
+            x: World x of each footprint centre [m].
+            y: World y of each footprint centre [m].
+            heading: Yaw of each wheel's rolling direction from the x axis [rad].
+            width: Footprint width across the heading [m].
+            length: Footprint length along the heading [m].
+            depth: Plastic depth to leave [m]; values <= 0 leave the soil as it is.
+        """
+        values = (x, y, heading, width, length, depth)
+        x, y, heading, width, length, depth = np.broadcast_arrays(
+            *(np.atleast_1d(np.asarray(value, dtype=float)) for value in values)
+        )
+        half_diagonal = 0.5 * np.hypot(width, length)
+        # Every footprint fits in a square window of this many cells around its centre.
+        span = int(np.ceil(2.0 * half_diagonal.max() / self.cell)) + 2
+        offsets = np.arange(span) - span // 2
+        ny, nx = self.shape
+        cx = np.floor((x - self.origin[0]) / self.cell).astype(np.intp)
+        cy = np.floor((y - self.origin[1]) / self.cell).astype(np.intp)
+        ix = cx[:, None, None] + offsets[None, None, :]  # (wheels, 1, span)
+        iy = cy[:, None, None] + offsets[None, :, None]  # (wheels, span, 1)
+        # Cell centres relative to each footprint centre, in the wheel frame.
+        dx = self.origin[0] + (ix + 0.5) * self.cell - x[:, None, None]
+        dy = self.origin[1] + (iy + 0.5) * self.cell - y[:, None, None]
+        cos_h, sin_h = np.cos(heading)[:, None, None], np.sin(heading)[:, None, None]
+        along = dx * cos_h + dy * sin_h
+        across = dy * cos_h - dx * sin_h
+        inside = (np.abs(along) <= 0.5 * length[:, None, None]) & (
+            np.abs(across) <= 0.5 * width[:, None, None]
+        )
+        inside &= (ix >= 0) & (ix < nx) & (iy >= 0) & (iy < ny)
+        inside &= depth[:, None, None] > 0.0
+        wheel, row, column = np.nonzero(inside)
+        flat_index = iy[wheel, row, 0] * nx + ix[wheel, 0, column]
+        np.maximum.at(self._flat, flat_index, depth[wheel])

@@ -1,0 +1,126 @@
+"""Physics of whole-rover simulations that would catch a wrong model."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import re
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+
+from rot_ros.rovers import get_concept
+from rot_ros.scenario.loader import load_scenario, parse_scenario
+from rot_ros.sim.evaluate import default_components, evaluate
+from rot_ros.sim.result import Status
+from rot_ros.sim.world import World
+
+
+def write_scenario(tmp_path: Path, name: str, data: dict) -> Path:
+    path = tmp_path / f"{name}.yaml"
+    path.write_text(yaml.safe_dump(data))
+    return path
+
+
+def flat_rigid(tmp_path: Path) -> Path:
+    return write_scenario(tmp_path, "rest", {
+        "id": "REST", "kind": "drive", "objectives": ["traveled_distance"],
+        "terrain": {"type": "rigid", "friction": 0.8,
+                    "relief": {"generator": "flat", "length": 3.0, "width": 2.0, "cell": 0.1}},
+        "drive": {"speed": 0.1, "duration": 1.0},
+        "sim": {"time_step": 0.01, "solver_iterations": 15, "settle_time": 0.5}})
+
+
+def test_rover_at_rest_on_flat_rigid_ground_stays_put_for_60_s(tmp_path: Path) -> None:
+    scenario = parse_scenario(flat_rigid(tmp_path))
+    model = get_concept("exomars").build({})
+    world = World(scenario, model, default_components())
+    try:
+        p = world.client
+        body = world.rover.body
+        for _ in range(100):  # touch down
+            p.stepSimulation()
+        start, _ = p.getBasePositionAndOrientation(body)
+        for _ in range(6000):
+            p.stepSimulation()
+        end, orientation = p.getBasePositionAndOrientation(body)
+    finally:
+        world.close()
+    assert np.linalg.norm(np.subtract(end, start)) < 0.005
+    roll, pitch, _ = p_euler(orientation)
+    assert abs(roll) < 0.01 and abs(pitch) < 0.01
+
+
+def p_euler(quaternion) -> tuple[float, float, float]:
+    x, y, z, w = quaternion
+    roll = math.atan2(2 * (w * x + y * z), 1 - 2 * (x * x + y * y))
+    pitch = math.asin(max(-1.0, min(1.0, 2 * (w * y - z * x))))
+    yaw = math.atan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))
+    return roll, pitch, yaw
+
+
+@pytest.mark.xfail(strict=True, reason="known: the tilt table tips ~3 deg early (39 vs 42 deg); "
+                   "open in issue 3")
+def test_tilt_table_tip_angle_of_rigidified_rover_matches_geometry(tmp_path: Path) -> None:
+    source = yaml.safe_load(Path(load_scenario("F").source).read_text())
+    source["tilt"].update({"lock_suspension": True, "axes": ["lateral"], "rate_deg_s": 3.0})
+    path = write_scenario(tmp_path, "tilt", source)
+    concept = get_concept("exomars")
+    values = concept.validate({"wheel_width": concept.parameters["wheel_width"].low})
+    model = concept.build(values)
+    result = evaluate(concept, values, parse_scenario(path))
+    assert result.status is Status.OK, result.message
+    measured = result.metrics["tip_angle_lateral_deg"]
+    # a cylinder wheel tips about its outer edge
+    edge = math.degrees(math.atan((model.track_m / 2 + model.wheels[0].width / 2)
+                                  / model.com_height_m))
+    centre = math.degrees(math.atan((model.track_m / 2) / model.com_height_m))
+    assert abs(measured - edge) < 1.5
+    assert abs(measured - centre) < 2.0
+
+
+def heavier(model, factor: float):
+    """The same rover with a body ``factor`` times heavier (a heavier payload)."""
+    match = re.search(r'<link name="base_link">.*?<mass value="([0-9.eE+-]+)"', model.urdf,
+                      re.S)
+    assert match is not None
+    body_mass = float(match.group(1))
+    urdf = model.urdf[:match.start(1)] + repr(body_mass * factor) + model.urdf[match.end(1):]
+    return dataclasses.replace(model, urdf=urdf,
+                               mass_kg=model.mass_kg + body_mass * (factor - 1.0))
+
+
+def test_heavier_design_sinks_more_on_the_same_soil(monkeypatch: pytest.MonkeyPatch) -> None:
+    concept = get_concept("exomars")
+    light = evaluate(concept, {}, "C")
+    original_build = type(concept).build
+    monkeypatch.setattr(type(concept), "build",
+                        lambda self, values: heavier(original_build(self, values), 1.5))
+    heavy = evaluate(concept, {}, "C")
+    assert light.status is Status.OK and heavy.status is Status.OK
+    assert heavy.objectives["accumulated_sinkage"] > 1.1 * light.objectives["accumulated_sinkage"]
+    assert heavy.metrics["max_sinkage_m"] > light.metrics["max_sinkage_m"]
+
+
+def test_exploding_simulation_ends_diverged_without_nan(tmp_path: Path) -> None:
+    # a huge time step on stiff soil makes the explicit soil contact blow up
+    path = write_scenario(tmp_path, "explode", {
+        "id": "X", "kind": "drive", "objectives": ["average_power", "accumulated_sinkage"],
+        "terrain": {"type": "deformable", "soil": "lete_sand",
+                    "relief": {"generator": "flat", "length": 4.0, "width": 2.6, "cell": 0.1}},
+        "drive": {"speed": 0.2, "duration": 5.0},
+        "sim": {"time_step": 0.05, "solver_iterations": 5, "settle_time": 0.5}})
+    result = evaluate("exomars", {"wheel_radius": 0.08, "wheel_width": 0.06},
+                      parse_scenario(path))
+    assert result.status in (Status.DIVERGED, Status.INFEASIBLE), result
+    assert result.objectives == {}
+    assert result.message
+
+
+def test_same_design_gives_identical_objectives_whatever_ran_before() -> None:
+    first = evaluate("exomars", {}, "E")
+    evaluate("rocker_bogie", {}, "A")
+    second = evaluate("exomars", {}, "E")
+    assert first.objectives == second.objectives
