@@ -1,1 +1,87 @@
-"""rot_ros.optimize."""
+"""Scenario-oriented design optimization of rovers with pymoo, free of ROS.
+
+A *study* (YAML, :func:`load_study`) picks a rover concept, the parameters to vary and
+their ranges, the scenarios and the objectives taken from each (Table 1 of the reference
+by default), constraints and an algorithm. :class:`Optimization` runs pymoo's ask/tell
+loop over it, independent of how designs are evaluated: the nominal design first (it
+normalises every objective, so 1 = nominal and lower is better), then one generation
+after the other, with penalties for failed simulations, a Pareto front, best designs,
+hypervolume, and checkpoints that resume without re-evaluating. :func:`run_study`
+drives it in-process.
+
+Example:
+    >>> from rot_ros.optimize import load_study, run_study
+    >>> from rot_ros.sim.evaluate import evaluate
+    >>> summary = run_study(load_study("scenarios/studies/demo.yaml"), evaluate)  # doctest: +SKIP
+"""
+
+from rot_ros.optimize.algorithms import ALGORITHMS, AlgorithmInfo
+from rot_ros.optimize.design_space import (
+    ConceptTable,
+    DesignSpace,
+    DesignVariable,
+    default_concept_table,
+    resolve_design_space,
+)
+from rot_ros.optimize.driver import run_study
+from rot_ros.optimize.engine import (
+    CHECKPOINT_FORMAT,
+    NOMINAL_ID,
+    Candidate,
+    GenerationSummary,
+    Optimization,
+    ScoredDesign,
+    design_id,
+)
+from rot_ros.optimize.front import HV_REFERENCE, hypervolume, non_dominated
+from rot_ros.optimize.normalisation import (
+    NORMALISED_MAX,
+    PENALTY,
+    ObjectiveKey,
+    aggregate,
+    normalise,
+)
+from rot_ros.optimize.study import (
+    DEFAULT_OBJECTIVES,
+    REFERENCE_SCENARIOS,
+    Aggregation,
+    ParameterSpec,
+    ScenarioSpec,
+    Study,
+    load_study,
+    parse_study,
+)
+
+__all__ = [
+    "ALGORITHMS",
+    "CHECKPOINT_FORMAT",
+    "DEFAULT_OBJECTIVES",
+    "HV_REFERENCE",
+    "NOMINAL_ID",
+    "NORMALISED_MAX",
+    "PENALTY",
+    "REFERENCE_SCENARIOS",
+    "Aggregation",
+    "AlgorithmInfo",
+    "Candidate",
+    "ConceptTable",
+    "DesignSpace",
+    "DesignVariable",
+    "GenerationSummary",
+    "ObjectiveKey",
+    "Optimization",
+    "ParameterSpec",
+    "ScenarioSpec",
+    "ScoredDesign",
+    "Study",
+    "aggregate",
+    "default_concept_table",
+    "design_id",
+    "hypervolume",
+    "load_study",
+    "non_dominated",
+    "normalise",
+    "parse_study",
+    "resolve_design_space",
+    "run_study",
+]

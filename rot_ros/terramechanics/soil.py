@@ -31,17 +31,15 @@ _REQUIRED_FIELDS: dict[str, str] = {
     "c1": "c1",
     "c2": "c2",
 }
-# YAML field -> Soil attribute, for the fields that fall back to the `defaults` block
-# (or, for the lateral modulus, to the longitudinal K and no slip-angle dependence).
+# YAML field -> Soil attribute, for the fields that fall back to the `defaults` block.
 _DEFAULTED_FIELDS: dict[str, str] = {
     "density_kg_m3": "density_kg_m3",
     "reload_stiffness_Pa_per_m": "reload_stiffness_Pa_m",
     "rear_angle_ratio": "rear_angle_ratio",
 }
-_LATERAL_FIELDS: dict[str, str] = {
-    "lateral_K_m": "lateral_K",
-    "lateral_K_per_rad_m": "lateral_K_per_rad",
-}
+# Optional lateral shear modulus k_y = lateral_K_m + lateral_K_per_rad_m |beta|; without
+# them k_y is the longitudinal K.
+_LATERAL_FIELDS = ("lateral_K_m", "lateral_K_per_rad_m")
 
 
 @dataclass(frozen=True)

@@ -82,7 +82,8 @@ class SoilGrid:
         Returns:
             Depths [m], with the broadcast shape of x and y.
         """
-        points = np.stack(np.broadcast_arrays(np.asarray(x, float), np.asarray(y, float)))
+        x, y = np.broadcast_arrays(np.asarray(x, dtype=float), np.asarray(y, dtype=float))
+        points = np.stack((x.reshape(-1), y.reshape(-1)))
         # Positions in cells from the centre of cell [0, 0], per axis (x, y).
         position = points * self._inv_cell
         position += self._position_shift
@@ -95,7 +96,7 @@ class SoilGrid:
         upper = v10 + fraction[0] * (v11 - v10)
         value = lower + fraction[1] * (upper - lower)
         inside = (position >= -0.5) & (position < self._cells_minus_half)
-        return value * (inside[0] & inside[1])
+        return (value * (inside[0] & inside[1])).reshape(x.shape)
 
     def imprint(
         self,

@@ -15,8 +15,12 @@ cos(theta_1) = 1 - h / r and h is the sinkage of the wheel's lowest point.
   meets the virgin curve: sigma(d) = min(k d^n, K_u (d - z_f)) for d > z_f. Contact
   then starts at the rut floor, the effective entry angle
   theta_e = acos(1 - (h - z_f) / r), which replaces theta_1 in theta_m and in the
-  shear displacement. (For n > 1 the line would cross the virgin curve again at a depth
-  far beyond any wheel radius, so the minimum is exact for the depths that occur.)
+  shear displacement. The soil's state is kept as the floor z_f, not as the depth z_p
+  where the line meets the virgin curve (z_f = z_p - k z_p^n / K_u): z_f is what a
+  passing wheel leaves, its sinkage minus the elastic rebound (:meth:`plastic_depth`),
+  so the depth imprinted into the soil grid is the next wheel's ``rut_depth`` as it
+  is. (For n > 1 the line would cross the virgin curve again at a depth far beyond
+  any wheel radius, so the minimum is exact for the depths that occur.)
 - Shear: tau = (c + sigma tan(phi)) (1 - exp(-|j| / K)) with the sign of j,
   j = r [(theta_e - theta) - nu (sin(theta_e) - sin(theta))] and nu = v / (r omega),
   which is 1 - s when driving and 1 / (1 + s) when skidding.
@@ -29,9 +33,12 @@ cos(theta_1) = 1 - h / r and h is the sinkage of the wheel's lowest point.
   T = r^2 b int(tau), F_y = int(r b tau_y + R_b (r - d cos)), over [theta_2, theta_e].
 
 Each of the two regions [theta_2, theta_m] and [theta_m, theta_e] is integrated with
-the same Gauss-Legendre rule mapped per wheel, so the kink of sigma at theta_m never
-falls inside a panel. Everything is numpy on arrays of shape (n_wheels, nodes); the
-three integrals of every wheel come out of one batched matrix product.
+the same symmetric Gauss-Legendre rule mapped per wheel, so the kink of sigma at
+theta_m never falls inside a panel and the rear stresses are the front ones reversed.
+There is no Python loop over wheels or nodes: a few per-wheel values are spread over
+all nodes (angles, weights and offsets) by one matrix product, the integrands are
+arrays of shape (2 nodes, n_wheels) in preallocated buffers, and the integrals of all
+wheels come out of one batched matrix product.
 """
 
 from __future__ import annotations
@@ -352,7 +359,7 @@ class WheelSoilContact:
                 (undisturbed) soil surface [m]; <= 0 gives zero forces, values above the
                 radius are clipped to it.
             slip: Longitudinal slip, driving s = (r omega - v) / (r omega) >= 0,
-                skidding s = (r omega - v) / v < 0; clipped to [MIN_SLIP, 1].
+                skidding s = (r omega - v) / v < 0; values below MIN_SLIP are clipped.
             slip_angle: beta = atan(v_y / v_x) of the wheel centre velocity in the wheel
                 frame [rad] (v_x along the heading, v_y along the axle).
             rut_depth: Plastic depth z_f already left in the soil at each wheel's place

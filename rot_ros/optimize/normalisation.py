@@ -1,0 +1,151 @@
+"""From raw objective values to minimized, nominal-normalised ones.
+
+Conventions (the whole optimizer relies on them):
+
+* **Identity.** An objective of a study is one objective of one scenario, written
+  ``"<scenario>.<name>"``, e.g. ``"A.overall_mass"`` or ``"F.stability"``; the same
+  physical objective measured in two scenarios gives two objectives.
+* **Senses** come from :data:`rot_ros.objectives.OBJECTIVES`: ``overall_mass``,
+  ``average_power``, ``accumulated_sinkage`` and ``attitude_path`` are minimized;
+  ``stability`` and ``traveled_distance`` are maximized.
+* **Normalisation** by the nominal design's value ``n`` of the same objective, so that the
+  nominal scores exactly 1 and lower is always better:
+
+  - minimized: ``f / n``;
+  - maximized: ``n / f`` (a design twice as stable as the nominal scores 0.5);
+    a non-positive ``f`` (e.g. a negative stability margin) scores :data:`NORMALISED_MAX`.
+  - A nominal value that is zero or negative cannot be divided by; then the value is the
+    nominal's 1 shifted by the difference in the objective's own unit:
+    ``1 + (f - n)`` when minimized, ``1 - (f - n)`` when maximized.
+
+  Every normalised value is clipped to ``[0, NORMALISED_MAX]``, so it is always finite.
+* **Penalty.** Every objective of a scenario whose evaluation did not end ``ok`` (infeasible,
+  diverged, error, timeout), or that did not report the objective, scores
+  :data:`PENALTY`. Such a design also gets a positive constraint violation (given to pymoo
+  as its single inequality constraint ``g = CV``), so that under pymoo's constraint
+  domination any feasible design beats it: each failed scenario adds
+  :data:`FAILED_SCENARIO_VIOLATION` plus the non-negative ``constraint_violation`` metric of
+  its result, when the dispatcher or the rover checker reported one.
+* **Aggregation** (single-objective algorithms): the weighted sum of squared normalised
+  objectives, ``sum_i w_i f_i^2`` (weights 1 unless the study says otherwise), so the
+  nominal design scores the sum of the weights.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable, Mapping
+from dataclasses import dataclass
+
+from rot_ros.objectives.definitions import OBJECTIVES, Sense
+from rot_ros.sim.result import EvaluationResult, Status
+
+NORMALISED_MAX = 10.0
+"""Upper clip of a normalised objective: ten times worse than the nominal."""
+
+PENALTY = NORMALISED_MAX
+"""Normalised value of every objective of a failed scenario."""
+
+FAILED_SCENARIO_VIOLATION = 1.0
+"""Constraint violation added by each scenario whose evaluation did not end ``ok``."""
+
+VIOLATION_METRIC = "constraint_violation"
+"""Metric name under which a result may report how far a design breaks its constraints."""
+
+
+@dataclass(frozen=True)
+class ObjectiveKey:
+    """One objective of a study: a scenario and the name of an objective it yields.
+
+    Attributes:
+        scenario: Scenario id, e.g. ``"A"``.
+        name: Objective name, a key of :data:`rot_ros.objectives.OBJECTIVES`.
+    """
+
+    scenario: str
+    name: str
+
+    @property
+    def id(self) -> str:
+        """The objective's identifier ``"<scenario>.<name>"``."""
+        return f"{self.scenario}.{self.name}"
+
+    @property
+    def sense(self) -> Sense:
+        """Whether a lower or a higher raw value is better."""
+        return OBJECTIVES[self.name].sense
+
+    @property
+    def unit(self) -> str:
+        """Unit of the raw value."""
+        return OBJECTIVES[self.name].unit
+
+
+def normalise(value: float, nominal: float, sense: Sense) -> float:
+    """Normalise one raw objective value by the nominal design's value.
+
+    Args:
+        value: Raw value of the design, in the objective's unit.
+        nominal: Raw value of the nominal design.
+        sense: Whether the raw objective is minimized or maximized.
+
+    Returns:
+        The normalised value in ``[0, NORMALISED_MAX]``: 1 for the nominal value,
+        lower is better (see the module docstring for the formulas).
+    """
+    if nominal > 0.0:
+        if sense is Sense.MINIMIZE:
+            scaled = value / nominal
+        else:
+            scaled = nominal / value if value > 0.0 else NORMALISED_MAX
+    else:
+        difference = value - nominal
+        scaled = 1.0 + difference if sense is Sense.MINIMIZE else 1.0 - difference
+    return min(max(scaled, 0.0), NORMALISED_MAX)
+
+
+def aggregate(normalised: Mapping[str, float], weights: Mapping[str, float]) -> float:
+    """Weighted sum of squared normalised objectives.
+
+    Args:
+        normalised: Objective id -> normalised value.
+        weights: Objective id -> weight; ids not listed weigh 1.
+
+    Returns:
+        ``sum_i w_i f_i^2``.
+    """
+    return math.fsum(weights.get(key, 1.0) * value**2 for key, value in normalised.items())
+
+
+def scenario_failure(result: EvaluationResult, names: Iterable[str]) -> str:
+    """Tell why a scenario's result cannot be scored, or ``""`` when it can.
+
+    Args:
+        result: The evaluation of one design in one scenario.
+        names: Objective names the study takes from that scenario.
+
+    Returns:
+        ``""`` when the status is ``ok`` and every objective is present and finite;
+        otherwise a short reason such as ``"diverged: exploding velocities"``.
+    """
+    if result.status is not Status.OK:
+        return f"{result.status}: {result.message}" if result.message else str(result.status)
+    missing = [n for n in names if not math.isfinite(result.objectives.get(n, math.nan))]
+    if missing:
+        return f"ok result without objective(s) {', '.join(missing)}"
+    return ""
+
+
+def scenario_violation(result: EvaluationResult) -> float:
+    """Constraint violation contributed by a failed scenario.
+
+    Args:
+        result: A result whose scenario failed (see :func:`scenario_failure`).
+
+    Returns:
+        :data:`FAILED_SCENARIO_VIOLATION` plus the result's non-negative, finite
+        ``constraint_violation`` metric when present.
+    """
+    reported = result.metrics.get(VIOLATION_METRIC, 0.0)
+    extra = reported if math.isfinite(reported) and reported > 0.0 else 0.0
+    return FAILED_SCENARIO_VIOLATION + extra

@@ -1,0 +1,505 @@
+"""Study files: which rover, which parameters, which scenarios and objectives, which optimizer.
+
+A study is a YAML mapping (read with ``yaml.safe_load``)::
+
+    name: exomars_reference          # required
+    description: ...                  # optional
+    rover: exomars                    # concept name, or a template YAML path (relative)
+    parameters:                       # required: the parameters to vary
+      wheel_radius: {low: 0.10, high: 0.16}   # nominal: the concept's unless given
+      vehicle_track: {}                        # no range: the concept's range
+    fixed: {wheel_width: 0.12}        # parameters held at another value than the nominal
+    scenarios:                        # required: ids, or scenario files
+      - A                             # objectives of Table 1 of the reference (DEFAULT_OBJECTIVES)
+      - {id: D, objectives: [stability]}
+      - {file: my_crater.yaml, objectives: [average_power]}
+    constraints: {min_ground_clearance_m: 0.2}   # handed to the rover constraint checker
+    algorithm: {name: nsga2, options: {crossover_eta: 20}}   # or just: algorithm: nsga2
+    population: 16                    # designs per generation (default 16)
+    generations: 10                   # generations after the nominal one (default 10)
+    seed: 1                           # seed of the optimizer (default 1)
+    objective_aggregation: pareto     # or {method: sum_of_squares, weights: {A.overall_mass: 2}}
+
+Parameters not listed under ``parameters`` or ``fixed`` stay at the concept's nominal value.
+The concept itself is consulted only when the study is resolved into a design space
+(:func:`rot_ros.optimize.design_space.resolve_design_space`), so loading a study needs no
+rover model. ``objective_aggregation`` defaults to ``pareto`` for multi-objective
+algorithms and to ``sum_of_squares`` for single-objective ones.
+
+Every malformed field raises :class:`~rot_ros.errors.ConfigError` with a one-line message
+naming the file, the field and what is allowed.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from rot_ros.config import check_number, read_yaml_mapping
+from rot_ros.errors import ConfigError, RotError
+from rot_ros.objectives.definitions import OBJECTIVES
+from rot_ros.optimize.algorithms import ALGORITHMS, algorithm_info, check_options
+from rot_ros.optimize.normalisation import ObjectiveKey
+
+REFERENCE_SCENARIOS = ("A", "B", "C", "D", "E", "F", "G")
+"""Ids of the seven scenarios of the reference study."""
+
+DEFAULT_OBJECTIVES: dict[str, tuple[str, ...]] = {
+    "A": ("overall_mass", "average_power", "accumulated_sinkage"),
+    "B": ("average_power", "accumulated_sinkage"),
+    "C": ("average_power", "accumulated_sinkage"),
+    "D": ("stability", "traveled_distance"),
+    "E": ("stability", "traveled_distance"),
+    "F": ("stability",),
+    "G": ("stability", "attitude_path"),
+}
+"""Objectives assigned to each reference scenario (Table 1 of the reference)."""
+
+AGGREGATIONS = ("pareto", "sum_of_squares")
+"""How objectives reach the algorithm: kept apart (Pareto) or as one weighted sum of squares."""
+
+DEFAULT_POPULATION = 16
+DEFAULT_GENERATIONS = 10
+DEFAULT_SEED = 1
+
+_TOP_LEVEL = ("name", "description", "rover", "parameters", "fixed", "scenarios", "constraints",
+              "algorithm", "population", "generations", "seed", "objective_aggregation")
+_RANGE_KEYS = ("low", "high", "nominal")
+_TEMPLATE_SUFFIXES = (".yaml", ".yml")
+
+
+@dataclass(frozen=True)
+class ParameterSpec:
+    """A parameter the study varies; None fields are taken from the concept.
+
+    Attributes:
+        name: Concept parameter name.
+        low: Lower bound of the search range.
+        high: Upper bound of the search range.
+        nominal: Value of the nominal design.
+    """
+
+    name: str
+    low: float | None = None
+    high: float | None = None
+    nominal: float | None = None
+
+
+@dataclass(frozen=True)
+class ScenarioSpec:
+    """A scenario of the study and the objectives taken from it.
+
+    Attributes:
+        id: Scenario id, used in objective ids (``"<id>.<name>"``) and in jobs.
+        source: What the simulator is given: the id, or the scenario file's absolute path.
+        objectives: Objective names, in order.
+    """
+
+    id: str
+    source: str
+    objectives: tuple[str, ...]
+
+
+@dataclass(frozen=True)
+class Aggregation:
+    """How the objectives are handed to the algorithm.
+
+    Attributes:
+        method: ``"pareto"`` or ``"sum_of_squares"``.
+        weights: Objective id -> weight of its square (ids not listed weigh 1).
+    """
+
+    method: str
+    weights: dict[str, float] = field(default_factory=dict)
+
+
+@dataclass(frozen=True)
+class Study:
+    """A validated study file.
+
+    Attributes:
+        name: Study name.
+        rover: Concept name, or the absolute path of a concept template.
+        parameters: Varied parameters, in file order.
+        fixed: Parameters held at a given value.
+        scenarios: Scenarios, in file order.
+        constraints: Constraint name -> value for the rover constraint checker.
+        algorithm: Algorithm name, a key of :data:`~rot_ros.optimize.algorithms.ALGORITHMS`.
+        options: Every option of the algorithm (defaults filled in).
+        population: Designs per generation.
+        generations: Generations after the nominal one.
+        seed: Seed of the optimizer.
+        aggregation: How the objectives reach the algorithm.
+        description: Free text.
+        source: The file the study was read from, if any.
+    """
+
+    name: str
+    rover: str
+    parameters: dict[str, ParameterSpec]
+    fixed: dict[str, float]
+    scenarios: tuple[ScenarioSpec, ...]
+    constraints: dict[str, float]
+    algorithm: str
+    options: dict[str, Any]
+    population: int
+    generations: int
+    seed: int
+    aggregation: Aggregation
+    description: str = ""
+    source: Path | None = None
+
+    @property
+    def objectives(self) -> tuple[ObjectiveKey, ...]:
+        """Every objective of the study, scenario by scenario."""
+        return tuple(ObjectiveKey(s.id, name) for s in self.scenarios for name in s.objectives)
+
+    @property
+    def objective_ids(self) -> tuple[str, ...]:
+        """Ids ``"<scenario>.<name>"`` of :attr:`objectives`."""
+        return tuple(key.id for key in self.objectives)
+
+    def scenario(self, scenario_id: str) -> ScenarioSpec:
+        """Look a scenario of the study up by id.
+
+        Raises:
+            KeyError: The study has no such scenario.
+        """
+        for spec in self.scenarios:
+            if spec.id == scenario_id:
+                return spec
+        raise KeyError(scenario_id)
+
+
+def load_study(path: str | Path, *, scenario_ids: Iterable[str] | None = None) -> Study:
+    """Read and validate a study file.
+
+    Args:
+        path: The YAML file.
+        scenario_ids: Scenario ids that may be named; the reference ids A-G when None.
+
+    Returns:
+        The study; relative paths inside it are resolved against the file's folder.
+
+    Raises:
+        ConfigError: The file is missing or malformed (the message names the field).
+    """
+    file = Path(path)
+    return parse_study(read_yaml_mapping(file), source=file, scenario_ids=scenario_ids)
+
+
+def parse_study(data: Mapping[str, Any], *, source: Path | None = None,
+                scenario_ids: Iterable[str] | None = None) -> Study:
+    """Validate a study given as a mapping (e.g. the YAML document).
+
+    Args:
+        data: The study mapping.
+        source: File it came from; names it in messages and anchors relative paths.
+        scenario_ids: Scenario ids that may be named; the reference ids A-G when None.
+
+    Returns:
+        The study.
+
+    Raises:
+        ConfigError: A field is missing or malformed.
+    """
+    where = f"{source}: " if source is not None else "study: "
+    base = source.resolve().parent if source is not None else Path.cwd()
+    if not isinstance(data, Mapping):
+        raise ConfigError(f"{where}must be a mapping, got {type(data).__name__}")
+    unknown = sorted(str(key) for key in data if key not in _TOP_LEVEL)
+    if unknown:
+        raise ConfigError(f"{where}unknown field(s) {', '.join(map(repr, unknown))}; "
+                          f"known: {', '.join(_TOP_LEVEL)}")
+    known_ids = tuple(REFERENCE_SCENARIOS if scenario_ids is None else scenario_ids)
+
+    name = _text(data, "name", where)
+    description = _text(data, "description", where, required=False)
+    rover = _rover(_text(data, "rover", where), base, where)
+    parameters = _parameters(data.get("parameters"), where)
+    fixed = _fixed(data.get("fixed"), parameters, where)
+    scenarios = _scenarios(data.get("scenarios"), known_ids, base, where)
+    constraints = _constraints(data.get("constraints"), where)
+    algorithm, options = _algorithm(data.get("algorithm"), where)
+    population = _integer(data, "population", DEFAULT_POPULATION, 2, where)
+    generations = _integer(data, "generations", DEFAULT_GENERATIONS, 1, where)
+    seed = _integer(data, "seed", DEFAULT_SEED, 0, where)
+    objective_ids = [f"{s.id}.{n}" for s in scenarios for n in s.objectives]
+    aggregation = _aggregation(data.get("objective_aggregation"), algorithm, objective_ids, where)
+    if algorithm == "nsga3" and (aggregation.method != "pareto" or len(objective_ids) < 2):
+        raise ConfigError(f"{where}algorithm.name: nsga3 needs at least 2 objectives kept "
+                          f"apart (objective_aggregation: pareto); use nsga2 or a "
+                          f"single-objective algorithm")
+    return Study(name=name, rover=rover, parameters=parameters, fixed=fixed,
+                 scenarios=scenarios, constraints=constraints, algorithm=algorithm,
+                 options=options, population=population, generations=generations, seed=seed,
+                 aggregation=aggregation, description=description, source=source)
+
+
+def _text(data: Mapping[str, Any], key: str, where: str, *, required: bool = True) -> str:
+    value = data.get(key)
+    if value is None:
+        if required:
+            raise ConfigError(f"{where}{key}: missing; give a non-empty string")
+        return ""
+    if not isinstance(value, str) or not value.strip():
+        raise ConfigError(f"{where}{key}: must be a non-empty string, got {value!r}")
+    return value.strip()
+
+
+def _rover(text: str, base: Path, where: str) -> str:
+    """A concept name as given, or a template path made absolute (it must exist)."""
+    if not text.endswith(_TEMPLATE_SUFFIXES):
+        return text
+    path = Path(text) if Path(text).is_absolute() else base / text
+    if not path.is_file():
+        raise ConfigError(f"{where}rover: template file {path} does not exist")
+    return str(path)
+
+
+def _integer(data: Mapping[str, Any], key: str, default: int, low: int, where: str) -> int:
+    value = data.get(key, default)
+    if isinstance(value, bool) or not isinstance(value, int):
+        raise ConfigError(f"{where}{key}: must be an integer >= {low}, got {value!r}")
+    if value < low:
+        raise ConfigError(f"{where}{key}: must be an integer >= {low}, got {value}")
+    return value
+
+
+def _parameter_name(name: Any, what: str) -> str:
+    if not isinstance(name, str) or not name.strip():
+        raise ConfigError(f"{what}: parameter names must be non-empty strings, got {name!r}")
+    return name.strip()
+
+
+def _parameters(raw: Any, where: str) -> dict[str, ParameterSpec]:
+    what = f"{where}parameters"
+    if raw is None:
+        raise ConfigError(f"{what}: missing; list the parameters to vary, e.g. "
+                          f"'wheel_radius: {{low: 0.1, high: 0.16}}'")
+    if isinstance(raw, Mapping):
+        entries = list(raw.items())
+    elif isinstance(raw, list):
+        entries = []
+        for item in raw:
+            if isinstance(item, Mapping):
+                body = dict(item)
+                entries.append((body.pop("name", None), body))
+            else:
+                entries.append((item, None))
+    else:
+        raise ConfigError(f"{what}: must be a mapping name -> {{low, high, nominal}} or a list "
+                          f"of names, got {type(raw).__name__}")
+    if not entries:
+        raise ConfigError(f"{what}: empty; list at least one parameter to vary")
+    specs: dict[str, ParameterSpec] = {}
+    for raw_name, body in entries:
+        name = _parameter_name(raw_name, what)
+        if name in specs:
+            raise ConfigError(f"{what}.{name}: listed twice")
+        specs[name] = _parameter_spec(name, body, f"{what}.{name}")
+    return specs
+
+
+def _parameter_spec(name: str, body: Any, what: str) -> ParameterSpec:
+    if body is None:
+        return ParameterSpec(name)
+    if not isinstance(body, Mapping):
+        raise ConfigError(f"{what}: must be a mapping with low, high, nominal (all optional), "
+                          f"got {body!r}")
+    unknown = sorted(str(key) for key in body if key not in _RANGE_KEYS)
+    if unknown:
+        raise ConfigError(f"{what}: unknown field(s) {', '.join(map(repr, unknown))}; "
+                          f"known: {', '.join(_RANGE_KEYS)}")
+    values = {key: check_number(body[key], f"{what}.{key}") if body.get(key) is not None
+              else None for key in _RANGE_KEYS}
+    low, high, nominal = values["low"], values["high"], values["nominal"]
+    if low is not None and high is not None and low >= high:
+        raise ConfigError(f"{what}: low ({low:g}) must be < high ({high:g})")
+    if nominal is not None and ((low is not None and nominal < low)
+                                or (high is not None and nominal > high)):
+        raise ConfigError(f"{what}.nominal: {nominal:g} is outside the range "
+                          f"[{_bound_text(low)}, {_bound_text(high)}]")
+    return ParameterSpec(name, low, high, nominal)
+
+
+def _bound_text(value: float | None) -> str:
+    return "concept's" if value is None else f"{value:g}"
+
+
+def _fixed(raw: Any, parameters: Mapping[str, ParameterSpec], where: str) -> dict[str, float]:
+    what = f"{where}fixed"
+    if raw is None:
+        return {}
+    if not isinstance(raw, Mapping):
+        raise ConfigError(f"{what}: must be a mapping name -> value, got {type(raw).__name__}")
+    fixed = {}
+    for raw_name, value in raw.items():
+        name = _parameter_name(raw_name, what)
+        if name in parameters:
+            raise ConfigError(f"{what}.{name}: also listed under parameters; a parameter is "
+                              f"either varied or fixed")
+        fixed[name] = check_number(value, f"{what}.{name}")
+    return fixed
+
+
+def _scenarios(raw: Any, known_ids: tuple[str, ...], base: Path, where: str
+               ) -> tuple[ScenarioSpec, ...]:
+    what = f"{where}scenarios"
+    if raw is None:
+        raise ConfigError(f"{what}: missing; list scenario ids ({', '.join(known_ids)}) or "
+                          f"scenario files")
+    if not isinstance(raw, list) or not raw:
+        raise ConfigError(f"{what}: must be a non-empty list of scenario ids "
+                          f"({', '.join(known_ids)}) or files, got {raw!r}")
+    specs: list[ScenarioSpec] = []
+    for number, item in enumerate(raw):
+        spec = _scenario(item, known_ids, base, f"{what}[{number}]")
+        if any(other.id == spec.id for other in specs):
+            raise ConfigError(f"{what}[{number}]: scenario {spec.id!r} is listed twice")
+        specs.append(spec)
+    return tuple(specs)
+
+
+def _scenario(item: Any, known_ids: tuple[str, ...], base: Path, what: str) -> ScenarioSpec:
+    if isinstance(item, str):
+        body: dict[str, Any] = {"file" if item.endswith(_TEMPLATE_SUFFIXES) else "id": item}
+    elif isinstance(item, Mapping):
+        body = dict(item)
+    else:
+        raise ConfigError(f"{what}: must be a scenario id, a file name or a mapping with "
+                          f"'id' or 'file' and 'objectives', got {item!r}")
+    unknown = sorted(str(key) for key in body if key not in ("id", "file", "objectives"))
+    if unknown:
+        raise ConfigError(f"{what}: unknown field(s) {', '.join(map(repr, unknown))}; "
+                          f"known: id, file, objectives")
+    if "file" in body:
+        return _scenario_file(body, base, what)
+    scenario_id = body.get("id")
+    if not isinstance(scenario_id, str) or scenario_id not in known_ids:
+        raise ConfigError(f"{what}.id: unknown scenario {scenario_id!r}; known: "
+                          f"{', '.join(known_ids)} (or give 'file: <scenario>.yaml')")
+    if body.get("objectives") is None and scenario_id not in DEFAULT_OBJECTIVES:
+        raise ConfigError(f"{what}.objectives: scenario {scenario_id!r} has no default "
+                          f"objectives (Table 1 covers {', '.join(DEFAULT_OBJECTIVES)}); "
+                          f"list them")
+    objectives = _objectives(body.get("objectives", DEFAULT_OBJECTIVES.get(scenario_id)),
+                             f"{what}.objectives")
+    return ScenarioSpec(scenario_id, scenario_id, objectives)
+
+
+def _scenario_file(body: Mapping[str, Any], base: Path, what: str) -> ScenarioSpec:
+    """A scenario given by file: its id and default objectives are read from the file."""
+    if "id" in body:
+        raise ConfigError(f"{what}: give either 'id' or 'file', not both")
+    text = body["file"]
+    if not isinstance(text, str) or not text.endswith(_TEMPLATE_SUFFIXES):
+        raise ConfigError(f"{what}.file: must be a scenario .yaml path, got {text!r}")
+    path = Path(text) if Path(text).is_absolute() else base / text
+    try:
+        content = read_yaml_mapping(path)
+    except RotError as error:
+        raise ConfigError(f"{what}.file: {error}") from None
+    scenario_id = content.get("id", path.stem)
+    if not isinstance(scenario_id, str) or not scenario_id:
+        raise ConfigError(f"{what}.file: {path}: 'id' must be a non-empty string")
+    objectives = body.get("objectives", content.get("objectives"))
+    if objectives is None:
+        raise ConfigError(f"{what}.objectives: neither the study nor {path} lists objectives")
+    return ScenarioSpec(scenario_id, str(path.resolve()),
+                        _objectives(objectives, f"{what}.objectives"))
+
+
+def _objectives(raw: Any, what: str) -> tuple[str, ...]:
+    allowed = ", ".join(OBJECTIVES)
+    if isinstance(raw, str):
+        raw = [raw]
+    if not isinstance(raw, list | tuple) or not raw:
+        raise ConfigError(f"{what}: must be a non-empty list of objective names ({allowed}), "
+                          f"got {raw!r}")
+    names: list[str] = []
+    for number, name in enumerate(raw):
+        if name not in OBJECTIVES:
+            raise ConfigError(f"{what}[{number}]: unknown objective {name!r}; known: {allowed}")
+        if name in names:
+            raise ConfigError(f"{what}[{number}]: objective {name!r} is listed twice")
+        names.append(name)
+    return tuple(names)
+
+
+def _constraints(raw: Any, where: str) -> dict[str, float]:
+    what = f"{where}constraints"
+    if raw is None:
+        return {}
+    if not isinstance(raw, Mapping):
+        raise ConfigError(f"{what}: must be a mapping constraint name -> number, got "
+                          f"{type(raw).__name__}")
+    constraints = {}
+    for name, value in raw.items():
+        if not isinstance(name, str) or not name:
+            raise ConfigError(f"{what}: constraint names must be non-empty strings, got "
+                              f"{name!r}")
+        constraints[name] = check_number(value, f"{what}.{name}")
+    return constraints
+
+
+def _algorithm(raw: Any, where: str) -> tuple[str, dict[str, Any]]:
+    what = f"{where}algorithm"
+    if raw is None:
+        raw = {"name": "nsga2"}
+    elif isinstance(raw, str):
+        raw = {"name": raw}
+    if not isinstance(raw, Mapping):
+        raise ConfigError(f"{what}: must be a name ({', '.join(ALGORITHMS)}) or a mapping with "
+                          f"'name' and 'options', got {raw!r}")
+    unknown = sorted(str(key) for key in raw if key not in ("name", "options"))
+    if unknown:
+        raise ConfigError(f"{what}: unknown field(s) {', '.join(map(repr, unknown))}; "
+                          f"known: name, options")
+    name = raw.get("name", "nsga2")
+    if not isinstance(name, str):
+        raise ConfigError(f"{what}.name: must be one of {', '.join(ALGORITHMS)}, got {name!r}")
+    try:
+        algorithm_info(name)
+    except RotError as error:
+        raise ConfigError(f"{what}.name: {error}") from None
+    options = raw.get("options") or {}
+    if not isinstance(options, Mapping):
+        raise ConfigError(f"{what}.options: must be a mapping option -> value, got {options!r}")
+    return name, check_options(name, options, f"{what}.options")
+
+
+def _aggregation(raw: Any, algorithm: str, objective_ids: list[str], where: str) -> Aggregation:
+    what = f"{where}objective_aggregation"
+    multi = algorithm_info(algorithm).multi_objective
+    if raw is None:
+        return Aggregation("pareto" if multi else "sum_of_squares")
+    body: Mapping[str, Any] = {"method": raw} if isinstance(raw, str) else raw
+    if not isinstance(body, Mapping):
+        raise ConfigError(f"{what}: must be one of {', '.join(AGGREGATIONS)} or a mapping with "
+                          f"'method' and 'weights', got {raw!r}")
+    unknown = sorted(str(key) for key in body if key not in ("method", "weights"))
+    if unknown:
+        raise ConfigError(f"{what}: unknown field(s) {', '.join(map(repr, unknown))}; "
+                          f"known: method, weights")
+    method = body.get("method")
+    if method not in AGGREGATIONS:
+        raise ConfigError(f"{what}.method: {method!r}; allowed: {', '.join(AGGREGATIONS)}")
+    if method == "pareto" and not multi:
+        raise ConfigError(f"{what}.method: {algorithm} optimizes a single objective; use "
+                          f"sum_of_squares or a multi-objective algorithm "
+                          f"({', '.join(n for n, i in ALGORITHMS.items() if i.multi_objective)})")
+    raw_weights = body.get("weights") or {}
+    if not isinstance(raw_weights, Mapping):
+        raise ConfigError(f"{what}.weights: must be a mapping objective id -> weight")
+    if raw_weights and method == "pareto":
+        raise ConfigError(f"{what}.weights: weights apply to sum_of_squares only")
+    weights = {}
+    for key, value in raw_weights.items():
+        if key not in objective_ids:
+            raise ConfigError(f"{what}.weights: unknown objective {key!r}; known: "
+                              f"{', '.join(objective_ids)}")
+        weights[key] = check_number(value, f"{what}.weights.{key}", positive=True)
+    return Aggregation(method, weights)
