@@ -18,6 +18,7 @@ COMMAND_MODULES: tuple[str, ...] = (
     "rot_ros.commands.scenarios",
     "rot_ros.commands.evaluate",
     "rot_ros.commands.rover",
+    "rot_ros.commands.optimize",
 )
 
 EXIT_USAGE = 2

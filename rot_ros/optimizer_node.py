@@ -1,0 +1,344 @@
+"""``optimizer_node``: runs a study over the sim nodes it discovers.
+
+Run with ``ros2 run rot_ros optimizer_node --ros-args -p study:=FILE.yaml -p out:=DIR``
+(or ``python -m rot_ros.optimizer_node ...``). The node waits until every scenario of the
+study has a worker (heartbeats on ``/rot/workers``), evaluates the nominal design, then
+runs the study's pymoo algorithm generation by generation
+(:class:`rot_ros.optimize.Optimization`), with the jobs of each generation spread over the
+workers (:class:`rot_ros.ros.dispatcher.Dispatcher`). Designs that break the study's
+constraints are not simulated: every scenario records them ``infeasible``, and the
+optimizer's penalty applies (:mod:`rot_ros.optimize.normalisation`).
+
+It publishes every design on ``/rot/designs``, every counted result on ``/rot/results``
+and one summary per generation on ``/rot/generations`` (all transient-local, so late
+joiners get the whole run), writes ``checkpoint.json`` after each generation and
+``summary.json`` at the end (also when interrupted) into ``out``, and exits.
+
+Same study and seed give the same designs and Pareto front whatever the number of workers
+and whoever ran what: results are keyed by ``(design_id, scenario)``, and every
+simulation is independent of what ran before it.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import math
+import os
+import sys
+import threading
+import time
+import traceback
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+
+from rclpy.node import Node
+from rclpy.task import Future
+
+from rot_interfaces.msg import Design, GenerationSummary
+from rot_interfaces.msg import EvaluationResult as ResultMsg
+from rot_ros.config import read_yaml_mapping
+from rot_ros.errors import ConfigError, RotError
+from rot_ros.optimize import Candidate, Optimization, Study, load_study
+from rot_ros.optimize import GenerationSummary as CoreSummary
+from rot_ros.ros import names, qos
+from rot_ros.ros.convert import DesignSpec, WorkerResult, design_to_msg, result_to_msg
+from rot_ros.ros.dispatcher import Dispatcher, Job, JobKey
+from rot_ros.ros.parameters import declare_bool, declare_float, declare_int, declare_string
+from rot_ros.ros.spin import EXIT_FAILURE, EXIT_OK, EXIT_USAGE, run_node, watch_parent
+from rot_ros.rovers import Constraints, check_constraints
+from rot_ros.sim.result import EvaluationResult, Status
+
+NODE_NAME = "optimizer"
+SUMMARY_FILE = "summary.json"
+CHECKPOINT_FILE = "checkpoint.json"
+NOMINAL_TIMEOUT = 600.0
+"""Seconds the nominal design may take in a scenario (nothing is known about it yet)."""
+TIMEOUT_PER_NOMINAL = 20.0
+"""Automatic job timeout: this many times the nominal's wall time in the scenario..."""
+MIN_JOB_TIMEOUT = 60.0
+"""...but at least this many seconds."""
+
+
+def cpu_cores() -> int:
+    """CPU cores this process may run on."""
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:  # not Linux
+        return os.cpu_count() or 1
+
+
+def parallel_efficiency(evaluation_wall_time: float, wall_time: float, workers: int,
+                        cores: int) -> float:
+    """Sum of evaluation wall times over wall time x processes that could run at once.
+
+    Args:
+        evaluation_wall_time: Sum of the wall times of the simulated evaluations [s].
+        wall_time: Wall time of the run [s].
+        workers: Workers in total.
+        cores: CPU cores.
+
+    Returns:
+        The efficiency (1 = every process that could run was evaluating all the time); 0
+        for an empty run.
+    """
+    slots = min(workers, cores)
+    if wall_time <= 0.0 or slots <= 0:
+        return 0.0
+    return evaluation_wall_time / (wall_time * slots)
+
+
+def write_json(path: Path, data: Mapping) -> None:
+    """Write JSON atomically (a reader never sees half a file)."""
+    temporary = path.with_suffix(path.suffix + ".tmp")
+    temporary.write_text(json.dumps(data, indent=2, allow_nan=False) + "\n", encoding="utf-8")
+    temporary.replace(path)
+
+
+def apply_overrides(study: Study, *, population: int, generations: int, seed: int) -> Study:
+    """The study with population, generations and seed replaced where given (> 0 / >= 0).
+
+    Raises:
+        ConfigError: A population below 2.
+    """
+    changes: dict[str, int] = {}
+    if population:
+        if population < 2:
+            raise ConfigError(f"population must be >= 2, got {population}")
+        changes["population"] = population
+    if generations:
+        changes["generations"] = generations
+    if seed >= 0:
+        changes["seed"] = seed
+    return dataclasses.replace(study, **changes) if changes else study
+
+
+class OptimizerNode(Node):
+    """The optimizer of a node graph (see the module docstring)."""
+
+    def __init__(self) -> None:
+        super().__init__(NODE_NAME, namespace=names.ROOT)
+        study_path = declare_string(self, "study", "", "study YAML file", required=True)
+        out = declare_string(self, "out", "rot_out", "folder for summary.json and "
+                                                     "checkpoint.json")
+        population = declare_int(self, "population", 0,
+                                 "designs per generation (0: the study's)", high=100_000)
+        generations = declare_int(self, "generations", 0,
+                                  "generations after the nominal (0: the study's)",
+                                  high=100_000)
+        seed = declare_int(self, "seed", -1, "optimizer seed (-1: the study's)", low=-1)
+        self.job_timeout = declare_float(
+            self, "job_timeout_s", 0.0,
+            f"seconds a job may take before it is re-dispatched (0: {TIMEOUT_PER_NOMINAL:g} "
+            f"x the nominal's time in the scenario, at least {MIN_JOB_TIMEOUT:g} s)")
+        heartbeat_timeout = declare_float(
+            self, "heartbeat_timeout_s", 5.0,
+            "a worker unheard for this long is gone", positive=True)
+        max_attempts = declare_int(self, "max_attempts", 3,
+                                   "failed attempts before a job ends as timeout/error", low=1,
+                                   high=100)
+        self.discovery_timeout = declare_float(
+            self, "discovery_timeout_s", 60.0,
+            "seconds to wait for a worker of every scenario (also when all of a scenario's "
+            "workers are gone)", positive=True)
+        self.resume = declare_bool(self, "resume", False,
+                                   "continue from out/checkpoint.json when it exists")
+        parent_pid = declare_int(self, "parent_pid", 0,
+                                 "shut down when this process is no longer the parent (0: "
+                                 "never)", high=2**31 - 1)
+        self.study = apply_overrides(load_study(study_path), population=population,
+                                     generations=generations, seed=seed)
+        self.out = Path(out)
+        try:
+            self.out.mkdir(parents=True, exist_ok=True)
+        except OSError as error:
+            raise ConfigError(f"parameter 'out': cannot create {out}: {error}") from None
+        self.constraints = Constraints.from_mapping(self.study.constraints)
+        self.finished = Future()
+        self._stop = threading.Event()
+        self._designs = self.create_publisher(Design, names.DESIGNS_TOPIC, qos.log())
+        self._results = self.create_publisher(ResultMsg, names.RESULTS_TOPIC, qos.log())
+        self._summaries = self.create_publisher(GenerationSummary, names.GENERATIONS_TOPIC,
+                                                qos.log())
+        self.dispatcher = Dispatcher(self, heartbeat_timeout=heartbeat_timeout,
+                                     max_attempts=max_attempts, on_result=self._publish_result)
+        self.optimization: Optimization | None = None
+        self._started = 0.0
+        self._ended: float | None = None
+        self._timeouts: dict[str, float] = {}
+        watch_parent(self, parent_pid, self._interrupt)
+        self._thread = threading.Thread(target=self._main, name="optimization", daemon=True)
+        self._thread.start()
+
+    # -- the run -----------------------------------------------------------------------------
+    def _main(self) -> None:
+        code = EXIT_OK
+        try:
+            self._optimize()
+        except RotError as error:
+            self.get_logger().error(str(error))
+            code = EXIT_USAGE
+        except Exception:
+            self.get_logger().error(f"optimization failed:\n{traceback.format_exc()}")
+            code = EXIT_FAILURE
+        finally:
+            self._ended = time.monotonic()
+            try:
+                self.write_summary()
+            except Exception:
+                self.get_logger().error(f"cannot write the summary:\n{traceback.format_exc()}")
+                code = code or EXIT_FAILURE
+        if not self.finished.done():
+            self.finished.set_result(code)
+
+    def _optimize(self) -> None:
+        study = self.study
+        checkpoint = self.out / CHECKPOINT_FILE
+        if self.resume and checkpoint.is_file():
+            optimization = Optimization.restore(study, read_yaml_mapping(checkpoint))
+            self.get_logger().info(f"resumed from {checkpoint} at generation "
+                                   f"{optimization.generation}")
+        else:
+            optimization = Optimization(study)
+        self.optimization = optimization
+        scenario_ids = [s.id for s in study.scenarios]
+        self.get_logger().info(f"study {study.name}: waiting for workers of scenarios "
+                               f"{', '.join(scenario_ids)}")
+        self._require_workers(scenario_ids)
+        self._started = time.monotonic()
+        while not optimization.done and not self._stop.is_set():
+            candidates = optimization.ask()
+            keys = self._run_generation(optimization, candidates)
+            results = self.dispatcher.wait_all(keys, stop=self._stop)
+            if self._stop.is_set():
+                break
+            summary = optimization.tell({k: r.result for k, r in results.items()})
+            if summary.generation == 0:
+                self._set_timeouts(results)
+            self._publish_summary(summary)
+            write_json(checkpoint, optimization.checkpoint())
+            self.get_logger().info(
+                f"generation {summary.generation}: {summary.evaluations} evaluations, "
+                f"{summary.pareto_size} on the front, hypervolume {summary.hypervolume:.4g}")
+
+    def _require_workers(self, scenario_ids: Sequence[str]) -> None:
+        missing = self.dispatcher.wait_for_workers(scenario_ids, self.discovery_timeout,
+                                                   self._stop)
+        if missing and not self._stop.is_set():
+            raise RotError(f"no sim node serves scenario(s) {', '.join(missing)} after "
+                           f"{self.discovery_timeout:g} s (start them with: ros2 run rot_ros "
+                           f"sim_node --ros-args -p scenario:={missing[0]})")
+
+    def _run_generation(self, optimization: Optimization, candidates: list[Candidate]
+                        ) -> list[JobKey]:
+        """Publish the designs, settle the infeasible ones here, dispatch the rest."""
+        pending = set(optimization.pending_jobs())
+        jobs = []
+        for candidate in candidates:
+            design = DesignSpec(candidate.design_id, candidate.generation, self.study.rover,
+                                dict(candidate.parameters))
+            self._designs.publish(design_to_msg(design))
+            reasons = self._infeasibility(optimization, candidate)
+            for spec in self.study.scenarios:
+                key = (candidate.design_id, spec.id)
+                if key not in pending:
+                    continue
+                if reasons:
+                    result = EvaluationResult(scenario=spec.id, status=Status.INFEASIBLE,
+                                              message=reasons)
+                    worker = WorkerResult(candidate.design_id, self.get_fully_qualified_name(),
+                                          result)
+                    self.dispatcher.record(key, worker)
+                else:
+                    jobs.append(Job(design, spec.id, self._timeout(spec.id)))
+        self.dispatcher.submit(jobs)
+        return [job for job in optimization.jobs(candidates) if job in pending]
+
+    def _infeasibility(self, optimization: Optimization, candidate: Candidate) -> str:
+        """Why a design breaks the study's constraints ("" when it does not)."""
+        try:
+            model = optimization.concept.build(candidate.parameters)
+        except RotError as error:
+            return str(error)
+        return "; ".join(check_constraints(model, self.constraints))
+
+    def _timeout(self, scenario: str) -> float:
+        if self.job_timeout > 0.0:
+            return self.job_timeout
+        return self._timeouts.get(scenario, NOMINAL_TIMEOUT)
+
+    def _set_timeouts(self, results: Mapping[JobKey, WorkerResult]) -> None:
+        for (_, scenario), result in results.items():
+            self._timeouts[scenario] = max(MIN_JOB_TIMEOUT,
+                                           TIMEOUT_PER_NOMINAL * result.result.wall_time_s)
+
+    # -- publishing --------------------------------------------------------------------------
+    def _publish_result(self, result: WorkerResult) -> None:
+        self._results.publish(result_to_msg(result.result, result.design_id, result.worker))
+
+    def _publish_summary(self, summary: CoreSummary) -> None:
+        names_ = list(summary.best_normalised)
+        self._summaries.publish(GenerationSummary(
+            generation=summary.generation, evaluations=summary.evaluations,
+            pareto_size=summary.pareto_size, objective_names=names_,
+            best_normalised=[float(summary.best_normalised[n]) for n in names_],
+            hypervolume=float(summary.hypervolume)))
+
+    def summary(self) -> dict:
+        """The run so far as ``summary.json`` holds it."""
+        optimization = self.optimization
+        data = optimization.summary() if optimization is not None else {
+            "study": self.study.name, "evaluations": 0}
+        end = self._ended if self._ended is not None else time.monotonic()
+        wall = end - self._started if self._started else 0.0
+        stats = self.dispatcher.stats
+        workers = stats.max_workers
+        cores = cpu_cores()
+        data.update({
+            "wall_time_s": wall,
+            "parallel_efficiency": parallel_efficiency(stats.evaluation_wall_time, wall,
+                                                       workers, cores),
+            "workers": workers,
+            "cpu_cores": cores,
+            "evaluation_wall_time_s": stats.evaluation_wall_time,
+            "dispatched": stats.dispatched,
+            "retried": stats.retried,
+            "interrupted": optimization is None or not optimization.done,
+        })
+        return data
+
+    def write_summary(self) -> Path:
+        """Write ``summary.json`` into the output folder and return its path."""
+        path = self.out / SUMMARY_FILE
+        write_json(path, _finite(self.summary()))
+        return path
+
+    # -- shutdown ----------------------------------------------------------------------------
+    def _interrupt(self) -> None:
+        self._stop.set()
+
+    def close(self) -> None:
+        """Stop the run (the summary is written by the run's thread) and the dispatcher."""
+        self._stop.set()
+        self.dispatcher.close()
+        self._thread.join(timeout=10.0)
+
+
+def _finite(value: object) -> object:
+    """Replace non-finite floats (JSON has none) with None, recursively."""
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    if isinstance(value, dict):
+        return {k: _finite(v) for k, v in value.items()}
+    if isinstance(value, list | tuple):
+        return [_finite(v) for v in value]
+    return value
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point of ``optimizer_node``."""
+    return run_node(OptimizerNode, NODE_NAME, argv)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,155 @@
+"""Conversions between the core values of rot_ros and the ``rot_interfaces`` messages."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass
+
+from builtin_interfaces.msg import Time
+
+from rot_interfaces.msg import Design
+from rot_interfaces.msg import EvaluationResult as ResultMsg
+from rot_ros.errors import ConfigError
+from rot_ros.sim.result import EvaluationResult, Status
+
+
+@dataclass(frozen=True)
+class DesignSpec:
+    """A candidate design as the graph passes it around.
+
+    Attributes:
+        design_id: Unique, deterministic id (``"nominal"``, ``"g003-012"``).
+        generation: Generation that proposed it (0 = nominal).
+        concept: Rover concept name or template path.
+        parameters: Parameter name -> value, in the concept's order.
+    """
+
+    design_id: str
+    generation: int
+    concept: str
+    parameters: dict[str, float]
+
+
+@dataclass(frozen=True)
+class WorkerResult:
+    """An evaluation result with where it came from.
+
+    Attributes:
+        design_id: Design that was simulated.
+        worker: Fully qualified name of the sim node that ran it.
+        result: The core result (scenario, status, objectives...).
+    """
+
+    design_id: str
+    worker: str
+    result: EvaluationResult
+
+
+def design_to_msg(design: DesignSpec) -> Design:
+    """Pack a design into a ``rot_interfaces/Design`` message."""
+    return Design(id=design.design_id, generation=int(design.generation),
+                  concept=design.concept, parameter_names=list(design.parameters),
+                  parameter_values=[float(v) for v in design.parameters.values()])
+
+
+def design_from_msg(msg: Design) -> DesignSpec:
+    """Unpack a ``Design`` message, checking its structure.
+
+    Values are not range-checked here (the rover concept does that); a NaN passes through
+    so that the concept reports it with its parameter name.
+
+    Raises:
+        ConfigError: Names and values differ in length, a name is empty or repeated,
+            or the id or concept is empty.
+    """
+    names = list(msg.parameter_names)
+    values = [float(v) for v in msg.parameter_values]
+    if not msg.id:
+        raise ConfigError("design has an empty id")
+    if not msg.concept:
+        raise ConfigError(f"design {msg.id!r} names no rover concept")
+    if len(names) != len(values):
+        raise ConfigError(f"design {msg.id!r} has {len(names)} parameter names but "
+                          f"{len(values)} values")
+    if any(not name for name in names):
+        raise ConfigError(f"design {msg.id!r} has an empty parameter name")
+    repeated = sorted({name for name in names if names.count(name) > 1})
+    if repeated:
+        raise ConfigError(f"design {msg.id!r} repeats parameters: {', '.join(repeated)}")
+    return DesignSpec(design_id=msg.id, generation=int(msg.generation), concept=msg.concept,
+                      parameters=dict(zip(names, values, strict=True)))
+
+
+def result_to_msg(result: EvaluationResult, design_id: str, worker: str) -> ResultMsg:
+    """Pack a core evaluation result into a ``rot_interfaces/EvaluationResult``."""
+    return ResultMsg(
+        design_id=design_id, scenario=result.scenario, worker=worker,
+        status=str(result.status), message=result.message,
+        objective_names=list(result.objectives),
+        objective_values=[float(v) for v in result.objectives.values()],
+        metric_names=list(result.metrics),
+        metric_values=[float(v) for v in result.metrics.values()],
+        sim_time=float(result.sim_time_s), wall_time=float(result.wall_time_s),
+        steps=int(result.steps))
+
+
+def result_from_msg(msg: ResultMsg) -> WorkerResult:
+    """Unpack an ``EvaluationResult`` message.
+
+    Raises:
+        ConfigError: Unknown status, names and values of different lengths, or a
+            non-finite objective in an ``ok`` result.
+    """
+    try:
+        status = Status(msg.status)
+    except ValueError:
+        raise ConfigError(f"result of {msg.design_id!r} in {msg.scenario!r} has unknown "
+                          f"status {msg.status!r}; known: "
+                          f"{', '.join(str(s) for s in Status)}") from None
+    objectives = _pairs(msg.objective_names, msg.objective_values, "objective", msg)
+    metrics = _pairs(msg.metric_names, msg.metric_values, "metric", msg)
+    if status is Status.OK and not all(math.isfinite(v) for v in objectives.values()):
+        raise ConfigError(f"ok result of {msg.design_id!r} in {msg.scenario!r} has "
+                          "non-finite objectives")
+    result = EvaluationResult(scenario=msg.scenario, status=status, message=msg.message,
+                              objectives=objectives, metrics=metrics,
+                              sim_time_s=float(msg.sim_time), wall_time_s=float(msg.wall_time),
+                              steps=int(msg.steps))
+    return WorkerResult(design_id=msg.design_id, worker=msg.worker, result=result)
+
+
+def _pairs(names, values, what: str, msg: ResultMsg) -> dict[str, float]:
+    names = list(names)
+    values = [float(v) for v in values]
+    if len(names) != len(values):
+        raise ConfigError(f"result of {msg.design_id!r} in {msg.scenario!r} has "
+                          f"{len(names)} {what} names but {len(values)} values")
+    return dict(zip(names, values, strict=True))
+
+
+def time_msg(seconds: float) -> Time:
+    """A ``builtin_interfaces/Time`` from seconds since the epoch (or any origin)."""
+    whole = math.floor(seconds)
+    nanoseconds = round((seconds - whole) * 1e9)
+    if nanoseconds >= 1_000_000_000:
+        whole, nanoseconds = whole + 1, nanoseconds - 1_000_000_000
+    return Time(sec=int(whole), nanosec=int(nanoseconds))
+
+
+def time_seconds(stamp: Time) -> float:
+    """Seconds of a ``builtin_interfaces/Time``."""
+    return stamp.sec + stamp.nanosec * 1e-9
+
+
+def parameters_mapping(names: list[str], values: list[float]) -> Mapping[str, float]:
+    """Pair parameter names with values given as two lists (node parameters).
+
+    Raises:
+        ConfigError: The lists differ in length or a name repeats.
+    """
+    if len(names) != len(values):
+        raise ConfigError(f"{len(names)} parameter names but {len(values)} values")
+    if len(set(names)) != len(names):
+        raise ConfigError(f"parameter names repeat: {names}")
+    return dict(zip(names, (float(v) for v in values), strict=True))

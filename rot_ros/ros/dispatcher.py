@@ -1,0 +1,411 @@
+"""Jobs (design x scenario) to the sim nodes the optimizer discovers, and results back.
+
+Workers are known only through their heartbeats on :data:`~rot_ros.ros.names.WORKERS_TOPIC`
+(scenario, action name, state). A job goes to an idle worker of its scenario, the one that
+has been idle longest, so that load spreads over several workers of a scenario. A job is
+tried again, on any worker, when
+
+- its worker's heartbeat goes stale or says ``stopping`` (the worker died or left),
+- the goal is rejected (the worker was busy after all) or aborted (the worker failed),
+- no result came within the job's timeout (the goal is then cancelled);
+
+after ``max_attempts`` failed attempts it ends with a ``timeout`` (or ``error``) result.
+Each job's result is counted once: the first result for a job wins, later ones (an attempt
+that was given up but finished after all) are ignored.
+"""
+
+from __future__ import annotations
+
+import math
+import threading
+import time
+from collections import deque
+from collections.abc import Callable, Iterable
+from dataclasses import dataclass, field
+
+from action_msgs.msg import GoalStatus
+from rclpy.action import ActionClient
+from rclpy.action.client import ClientGoalHandle
+from rclpy.callback_groups import MutuallyExclusiveCallbackGroup, ReentrantCallbackGroup
+from rclpy.node import Node
+from rclpy.task import Future
+
+from rot_interfaces.action import Evaluate
+from rot_interfaces.msg import WorkerStatus
+from rot_ros.errors import RotError
+from rot_ros.ros import names, qos
+from rot_ros.ros.convert import DesignSpec, WorkerResult, design_to_msg, result_from_msg
+from rot_ros.sim.result import EvaluationResult, Status
+
+JobKey = tuple[str, str]
+"""``(design_id, scenario_id)``."""
+TICK_PERIOD = 0.02
+"""Seconds between two passes of dispatching and checking (also woken by events)."""
+REJECT_BACKOFF = 0.5
+"""Seconds a worker that rejected a goal is left alone."""
+
+
+@dataclass(frozen=True)
+class Job:
+    """One simulation to run.
+
+    Attributes:
+        design: The design.
+        scenario: Scenario id (as the workers announce it).
+        timeout: Seconds an attempt may take before it is given up.
+    """
+
+    design: DesignSpec
+    scenario: str
+    timeout: float
+
+    @property
+    def key(self) -> JobKey:
+        """``(design_id, scenario)``."""
+        return (self.design.design_id, self.scenario)
+
+
+@dataclass
+class Worker:
+    """A sim node as the dispatcher knows it.
+
+    Attributes:
+        action_name: Its Evaluate action (unique per worker).
+        node_name: Its fully qualified node name.
+        scenario: Scenario it serves.
+        client: Action client to it.
+        state: Last announced state.
+        heard: When its last heartbeat arrived (monotonic) [s].
+        job: Job it runs for us, if any.
+        free_since: When it last became free (monotonic) [s].
+        blocked_until: Left alone until then (monotonic) [s].
+        wait_for_idle_after: A given-up job may still run on it: wait for a heartbeat that
+            says idle, received after this instant (monotonic) [s].
+    """
+
+    action_name: str
+    node_name: str
+    scenario: str
+    client: ActionClient
+    state: str = WorkerStatus.STATE_IDLE
+    heard: float = 0.0
+    job: JobKey | None = None
+    free_since: float = 0.0
+    blocked_until: float = 0.0
+    wait_for_idle_after: float | None = None
+
+
+@dataclass
+class _Attempt:
+    job: Job
+    worker: Worker
+    started: float
+    goal: ClientGoalHandle | None = None
+    given_up: bool = False
+
+
+@dataclass
+class _JobState:
+    job: Job
+    failures: int = 0
+    last_failure: str = ""
+    attempts: list[_Attempt] = field(default_factory=list)
+
+
+@dataclass
+class DispatchStats:
+    """Counters of a dispatcher.
+
+    Attributes:
+        dispatched: Goals sent.
+        retried: Attempts given up and retried (dead worker, abort, reject, timeout).
+        results: Results counted (simulated or recorded).
+        evaluation_wall_time: Sum of the counted results' wall times [s].
+        max_workers: Most workers alive at the same time.
+    """
+
+    dispatched: int = 0
+    retried: int = 0
+    results: int = 0
+    evaluation_wall_time: float = 0.0
+    max_workers: int = 0
+
+
+class Dispatcher:
+    """Runs jobs on the workers of a node graph.
+
+    :meth:`submit` and :meth:`wait_all` are called from a thread of the caller (not an
+    executor thread); everything else happens in the node's executor.
+
+    Args:
+        node: The node owning the subscriptions, timers and action clients.
+        heartbeat_timeout: A worker unheard for this long [s] is gone.
+        max_attempts: Failed attempts after which a job ends without a simulated result.
+        on_result: Called with each counted result (from an executor thread, or from the
+            caller's for :meth:`record`).
+    """
+
+    def __init__(self, node: Node, *, heartbeat_timeout: float = 5.0, max_attempts: int = 3,
+                 on_result: Callable[[WorkerResult], None] | None = None) -> None:
+        self.node = node
+        self.heartbeat_timeout = heartbeat_timeout
+        self.max_attempts = max_attempts
+        self.on_result = on_result
+        self.stats = DispatchStats()
+        self.workers: dict[str, Worker] = {}
+        self._condition = threading.Condition()
+        self._pending: deque[JobKey] = deque()
+        self._jobs: dict[JobKey, _JobState] = {}
+        self._results: dict[JobKey, WorkerResult] = {}
+        self._closed = False
+        self._client_group = ReentrantCallbackGroup()
+        self._tick_group = MutuallyExclusiveCallbackGroup()
+        node.create_subscription(WorkerStatus, names.WORKERS_TOPIC, self._on_status,
+                                 qos.latched(1000), callback_group=self._tick_group)
+        self._timer = node.create_timer(TICK_PERIOD, self._tick, callback_group=self._tick_group)
+
+    # -- caller side -------------------------------------------------------------------------
+    def submit(self, jobs: Iterable[Job]) -> None:
+        """Queue jobs (a job already queued or done is ignored)."""
+        with self._condition:
+            for job in jobs:
+                if job.key in self._jobs:
+                    continue
+                self._jobs[job.key] = _JobState(job)
+                self._pending.append(job.key)
+            self._condition.notify_all()
+
+    def record(self, key: JobKey, result: WorkerResult) -> None:
+        """Count a result settled without a worker (e.g. a design known to be infeasible)."""
+        with self._condition:
+            if key not in self._results:
+                self._count(key, result)
+
+    def wait_all(self, keys: Iterable[JobKey], *, timeout: float | None = None,
+                 stop: threading.Event | None = None) -> dict[JobKey, WorkerResult]:
+        """Block until every job has a result.
+
+        Args:
+            keys: The jobs waited for.
+            timeout: Give up after this many seconds (None: never).
+            stop: Give up when this event is set.
+
+        Returns:
+            Job -> result, for the jobs that have one (all of them unless given up).
+        """
+        wanted = list(keys)
+        deadline = math.inf if timeout is None else time.monotonic() + timeout
+        with self._condition:
+            while not all(k in self._results for k in wanted):
+                if self._closed or (stop is not None and stop.is_set()):
+                    break
+                remaining = deadline - time.monotonic()
+                if remaining <= 0.0:
+                    break
+                self._condition.wait(min(remaining, 0.2))
+            return {k: self._results[k] for k in wanted if k in self._results}
+
+    def live_workers(self, scenario: str | None = None) -> list[Worker]:
+        """Workers heard recently that are not stopping (of one scenario, or all)."""
+        now = time.monotonic()
+        with self._condition:
+            return [w for w in self.workers.values() if self._alive(w, now)
+                    and (scenario is None or w.scenario == scenario)]
+
+    def wait_for_workers(self, scenarios: Iterable[str], timeout: float,
+                         stop: threading.Event | None = None) -> list[str]:
+        """Wait until every scenario has a live worker.
+
+        Returns:
+            The scenarios still without a worker (empty on success).
+        """
+        wanted = list(scenarios)
+        deadline = time.monotonic() + timeout
+        while True:
+            missing = [s for s in wanted if not self.live_workers(s)]
+            if not missing or time.monotonic() >= deadline or (stop is not None
+                                                                and stop.is_set()):
+                return missing
+            time.sleep(0.1)
+
+    def close(self) -> None:
+        """Stop dispatching, cancel running goals and wake waiting callers."""
+        with self._condition:
+            self._closed = True
+            self._timer.cancel()
+            for state in self._jobs.values():
+                for attempt in state.attempts:
+                    if attempt.goal is not None and not attempt.given_up:
+                        attempt.goal.cancel_goal_async()
+            self._condition.notify_all()
+
+    # -- executor side -----------------------------------------------------------------------
+    def _alive(self, worker: Worker, now: float) -> bool:
+        return (now - worker.heard <= self.heartbeat_timeout
+                and worker.state != WorkerStatus.STATE_STOPPING)
+
+    def _on_status(self, msg: WorkerStatus) -> None:
+        now = time.monotonic()
+        with self._condition:
+            worker = self.workers.get(msg.action_name)
+            if worker is None:
+                if msg.state == WorkerStatus.STATE_STOPPING:
+                    return
+                worker = Worker(action_name=msg.action_name, node_name=msg.node_name,
+                                scenario=msg.scenario,
+                                client=ActionClient(self.node, Evaluate, msg.action_name,
+                                                    callback_group=self._client_group),
+                                free_since=now)
+                self.workers[msg.action_name] = worker
+                self.node.get_logger().info(
+                    f"worker {msg.node_name} serves scenario {msg.scenario}")
+            worker.state = msg.state
+            worker.heard = now
+            self.stats.max_workers = max(self.stats.max_workers, sum(
+                self._alive(w, now) for w in self.workers.values()))
+            if (worker.wait_for_idle_after is not None and msg.state == WorkerStatus.STATE_IDLE
+                    and now > worker.wait_for_idle_after):
+                worker.wait_for_idle_after = None
+            self._condition.notify_all()
+
+    def _tick(self) -> None:
+        now = time.monotonic()
+        with self._condition:
+            if self._closed:
+                return
+            self._check_workers(now)
+            self._check_timeouts(now)
+            self._dispatch(now)
+
+    def _check_workers(self, now: float) -> None:
+        for worker in list(self.workers.values()):
+            if self._alive(worker, now):
+                continue
+            if worker.job is not None:
+                state = self._jobs[worker.job]
+                for attempt in state.attempts:
+                    if attempt.worker is worker and not attempt.given_up:
+                        self._give_up(attempt, f"worker {worker.node_name} is gone")
+            del self.workers[worker.action_name]
+            worker.client.destroy()
+            self.node.get_logger().warning(f"worker {worker.node_name} is gone")
+
+    def _check_timeouts(self, now: float) -> None:
+        for state in self._jobs.values():
+            for attempt in state.attempts:
+                if not attempt.given_up and now - attempt.started > attempt.job.timeout:
+                    if attempt.goal is not None:
+                        attempt.goal.cancel_goal_async()
+                    attempt.worker.wait_for_idle_after = now
+                    self._give_up(attempt, f"no result within {attempt.job.timeout:g} s on "
+                                           f"{attempt.worker.node_name}", status=Status.TIMEOUT)
+
+    def _give_up(self, attempt: _Attempt, reason: str, status: Status = Status.ERROR) -> None:
+        """Count a failed attempt: free its worker, retry the job or end it."""
+        attempt.given_up = True
+        if attempt.worker.job == attempt.job.key:
+            attempt.worker.job = None
+            attempt.worker.free_since = time.monotonic()
+        key = attempt.job.key
+        if key in self._results:
+            return
+        state = self._jobs[key]
+        state.failures += 1
+        state.last_failure = reason
+        if any(not a.given_up for a in state.attempts):
+            return  # another attempt still runs
+        if state.failures < self.max_attempts:
+            self.stats.retried += 1
+            self._pending.appendleft(key)
+            self.node.get_logger().warning(f"{key[0]} in {key[1]}: {reason}; retrying")
+        else:
+            self._count(key, WorkerResult(
+                design_id=key[0], worker=attempt.worker.node_name,
+                result=EvaluationResult(scenario=key[1], status=status,
+                                        message=f"{state.failures} attempts failed; last: "
+                                                f"{reason}")))
+
+    def _free_workers(self, scenario: str, now: float) -> list[Worker]:
+        return [w for w in self.workers.values()
+                if w.scenario == scenario and w.job is None and self._alive(w, now)
+                and w.state == WorkerStatus.STATE_IDLE and w.blocked_until <= now
+                and w.wait_for_idle_after is None and w.client.server_is_ready()]
+
+    def _dispatch(self, now: float) -> None:
+        waiting: deque[JobKey] = deque()
+        while self._pending:
+            key = self._pending.popleft()
+            if key in self._results:
+                continue
+            free = self._free_workers(key[1], now)
+            if not free:
+                waiting.append(key)
+                continue
+            worker = min(free, key=lambda w: (w.free_since, w.action_name))
+            self._send(self._jobs[key], worker, now)
+        self._pending = waiting
+
+    def _send(self, state: _JobState, worker: Worker, now: float) -> None:
+        job = state.job
+        attempt = _Attempt(job=job, worker=worker, started=now)
+        state.attempts.append(attempt)
+        worker.job = job.key
+        self.stats.dispatched += 1
+        goal = Evaluate.Goal(design=design_to_msg(job.design), scenario=job.scenario)
+        future = worker.client.send_goal_async(goal)
+        future.add_done_callback(lambda f: self._on_goal_response(attempt, f))
+
+    def _on_goal_response(self, attempt: _Attempt, future: Future) -> None:
+        with self._condition:
+            goal = future.result() if future.exception() is None else None
+            if goal is None or not goal.accepted:
+                if not attempt.given_up:
+                    attempt.worker.blocked_until = time.monotonic() + REJECT_BACKOFF
+                    attempt.given_up = True
+                    attempt.worker.job = None
+                    # a rejection is not the design's fault: retry without counting it
+                    key = attempt.job.key
+                    if key not in self._results:
+                        self._pending.appendleft(key)
+                return
+            attempt.goal = goal
+            goal.get_result_async().add_done_callback(
+                lambda f: self._on_result(attempt, f))
+
+    def _on_result(self, attempt: _Attempt, future: Future) -> None:
+        with self._condition:
+            response = future.result() if future.exception() is None else None
+            status = response.status if response is not None else GoalStatus.STATUS_UNKNOWN
+            if status == GoalStatus.STATUS_SUCCEEDED:
+                try:
+                    result = result_from_msg(response.result.result)
+                except RotError as error:
+                    self._release(attempt)
+                    if not attempt.given_up:
+                        self._give_up(attempt, f"malformed result: {error}")
+                    return
+                self._release(attempt)
+                attempt.given_up = True
+                if attempt.job.key not in self._results:
+                    self._count(attempt.job.key, result)
+                return
+            self._release(attempt)
+            if not attempt.given_up:
+                message = response.result.result.message if response is not None else ""
+                self._give_up(attempt, f"goal ended with status {status} on "
+                                       f"{attempt.worker.node_name}" +
+                              (f": {message}" if message else ""))
+
+    def _release(self, attempt: _Attempt) -> None:
+        worker = attempt.worker
+        if worker.job == attempt.job.key:
+            worker.job = None
+            worker.free_since = time.monotonic()
+
+    def _count(self, key: JobKey, result: WorkerResult) -> None:
+        self._results[key] = result
+        self.stats.results += 1
+        self.stats.evaluation_wall_time += result.result.wall_time_s
+        if self.on_result is not None:
+            self.on_result(result)
+        self._condition.notify_all()

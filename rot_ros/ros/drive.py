@@ -1,0 +1,144 @@
+"""Drive mode of a sim node: one design on its scenario's terrain, driven by ``cmd_vel``.
+
+The physics advances continuously at ``real_time_factor`` times the wall clock (as fast
+as it can when the machine cannot keep up). ``geometry_msgs/Twist`` messages on
+``cmd_vel`` set the body's forward speed (``linear.x``) and yaw rate (``angular.z``),
+which become skid-steer wheel speeds; without a new command for ``cmd_vel_timeout``
+seconds the rover brakes. ``reset`` (``std_srvs/Trigger``) puts the rover back at the
+start on fresh soil; a diverging simulation resets itself.
+"""
+
+from __future__ import annotations
+
+import math
+import threading
+import time
+
+from geometry_msgs.msg import Twist
+from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
+from rclpy.node import Node
+from std_srvs.srv import Trigger
+
+from rot_ros.errors import RotError
+from rot_ros.ros import qos
+from rot_ros.ros.telemetry import RoverTelemetry
+from rot_ros.rovers import RoverModel
+from rot_ros.scenario.model import Scenario, TerrainType
+from rot_ros.sim.live import LiveRun
+from rot_ros.terrain import ComponentsDB
+
+MAX_LAG = 0.5
+"""Simulated time [s] the physics may fall behind its schedule before the schedule moves."""
+MAX_TICK_WALL = 0.25
+"""Longest wall-clock time [s] of physics one timer tick may run."""
+
+
+class DriveController:
+    """Runs a :class:`~rot_ros.sim.live.LiveRun` paced by the wall clock.
+
+    Args:
+        node: The sim node.
+        scenario: Its scenario.
+        model: The rover to drive.
+        components: Terrain components database.
+        telemetry: Telemetry publisher (its rate sets what is published).
+        real_time_factor: Simulated seconds per wall-clock second, > 0.
+        cmd_vel_timeout: Seconds without a command after which the rover brakes; 0 never.
+    """
+
+    def __init__(self, node: Node, scenario: Scenario, model: RoverModel,
+                 components: ComponentsDB, telemetry: RoverTelemetry, *,
+                 real_time_factor: float, cmd_vel_timeout: float) -> None:
+        self.node = node
+        self.scenario = scenario
+        self.model = model
+        self.components = components
+        self.telemetry = telemetry
+        self.real_time_factor = real_time_factor
+        self.cmd_vel_timeout = cmd_vel_timeout
+        self.command = (0.0, 0.0)
+        self._last_command = -math.inf
+        self._braked = True
+        self._lock = threading.Lock()  # close() comes from another thread than the physics
+        self._closed = False
+        self.run = self._start()
+        group = MutuallyExclusiveCallbackGroup()  # physics and commands never interleave
+        node.create_subscription(Twist, "cmd_vel", self._on_cmd_vel, qos.telemetry(),
+                                 callback_group=group)
+        node.create_service(Trigger, "reset", self._on_reset, callback_group=group)
+        sample_period = scenario.sim.time_step * scenario.sim.sample_every
+        period = min(max(sample_period / real_time_factor, 0.005), 0.1)
+        self._timer = node.create_timer(period, self._tick, callback_group=group)
+
+    def _start(self) -> LiveRun:
+        run = LiveRun(self.scenario, self.model, self.components)
+        self._wall_origin = time.monotonic()
+        self.telemetry.begin(self.model, run.world.relief,
+                             soft=self.scenario.terrain is TerrainType.DEFORMABLE,
+                             origin_time=self.node.get_clock().now().nanoseconds * 1e-9)
+        run.command(*self.command)
+        return run
+
+    def reset(self) -> None:
+        """Put the rover back at the start on fresh terrain."""
+        self.run.close()
+        self.run = self._start()
+
+    def _on_reset(self, request: Trigger.Request, response: Trigger.Response
+                  ) -> Trigger.Response:
+        with self._lock:
+            if self._closed:
+                response.success = False
+                response.message = "the node is shutting down"
+                return response
+            self.reset()
+        response.success = True
+        response.message = f"rover back at the start of scenario {self.scenario.id}"
+        return response
+
+    def _on_cmd_vel(self, msg: Twist) -> None:
+        linear, angular = float(msg.linear.x), float(msg.angular.z)
+        if not (math.isfinite(linear) and math.isfinite(angular)):
+            self.node.get_logger().warning(f"ignoring non-finite cmd_vel ({linear}, {angular})")
+            return
+        with self._lock:
+            if self._closed:
+                return
+            self.command = (linear, angular)
+            self._last_command = time.monotonic()
+            self._braked = False
+            self.run.command(linear, angular)
+
+    def _tick(self) -> None:
+        with self._lock:
+            if not self._closed:
+                self._advance()
+
+    def _advance(self) -> None:
+        now = time.monotonic()
+        if (not self._braked and self.cmd_vel_timeout > 0.0
+                and now - self._last_command > self.cmd_vel_timeout):
+            self.command = (0.0, 0.0)
+            self.run.command(0.0, 0.0)
+            self._braked = True
+        target = (now - self._wall_origin) * self.real_time_factor
+        run = self.run
+        try:
+            while run.time < target and time.monotonic() - now < MAX_TICK_WALL:
+                sample = run.step()
+                if sample is not None:
+                    self.telemetry.observe(sample, run.grid, run.world.relief)
+        except RotError as error:
+            self.node.get_logger().warning(f"{error}; resetting the rover")
+            self.reset()
+            return
+        if run.time < target - MAX_LAG * self.real_time_factor:
+            # the machine cannot keep up: move the schedule instead of racing to catch up
+            self._wall_origin = time.monotonic() - run.time / self.real_time_factor
+
+    def close(self) -> None:
+        """Stop the physics and release the world."""
+        self._timer.cancel()
+        with self._lock:
+            self._closed = True
+            self.run.close()

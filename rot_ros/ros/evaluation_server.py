@@ -1,0 +1,204 @@
+"""The Evaluate action server of a sim node, and its heartbeat.
+
+One goal runs at a time: a goal that arrives while another runs is rejected, and the
+client sends it to another worker (or later). A goal is checked before it runs; a goal for
+another scenario, a malformed design, an unknown parameter or a NaN value ends with a
+result of status ``error`` and a message, and the server keeps serving. Cancelling a goal
+stops its simulation at the next sample.
+
+The heartbeat (:class:`rot_interfaces.msg.WorkerStatus` on :data:`~rot_ros.ros.names.
+WORKERS_TOPIC`, latched) is published at start, on every change of state, and every
+``heartbeat_period`` seconds; an optimizer that stops hearing it treats the worker as gone.
+"""
+
+from __future__ import annotations
+
+import threading
+import time
+import traceback
+from collections.abc import Callable
+
+from rclpy.action import ActionServer, CancelResponse, GoalResponse
+from rclpy.action.server import ServerGoalHandle
+from rclpy.callback_groups import MutuallyExclusiveCallbackGroup, ReentrantCallbackGroup
+from rclpy.node import Node
+
+from rot_interfaces.action import Evaluate
+from rot_interfaces.msg import WorkerStatus
+from rot_ros.errors import RotError
+from rot_ros.ros import names, qos
+from rot_ros.ros.convert import DesignSpec, design_from_msg, result_to_msg
+from rot_ros.ros.telemetry import RoverTelemetry
+from rot_ros.rovers import Constraints, RoverModel, get_concept
+from rot_ros.scenario.model import Scenario, TerrainType
+from rot_ros.sim.evaluate import default_components, evaluate
+from rot_ros.sim.result import EvaluationResult, Status
+from rot_ros.sim.trace import Sample
+from rot_ros.sim.world import build_relief
+
+FEEDBACK_PERIOD = 0.5
+"""Wall-clock time [s] between two feedback messages of a goal."""
+CANCELLED = "cancelled"
+"""Message of the result of a cancelled or interrupted evaluation."""
+
+Evaluator = Callable[..., EvaluationResult]
+
+
+class EvaluationServer:
+    """Serves evaluations of one scenario on a node.
+
+    Args:
+        node: The sim node (its namespace holds the action and the telemetry).
+        scenario: The scenario this worker hosts.
+        worker: Worker index among the workers of the scenario.
+        constraints: Design constraints (the study's), or None for the concept defaults.
+        telemetry: Telemetry publisher, or None for no telemetry.
+        heartbeat_period: Seconds between two heartbeats.
+        evaluator: The evaluation function (:func:`rot_ros.sim.evaluate.evaluate`).
+    """
+
+    def __init__(self, node: Node, scenario: Scenario, worker: int, *,
+                 constraints: Constraints | None, telemetry: RoverTelemetry | None,
+                 heartbeat_period: float, evaluator: Evaluator = evaluate) -> None:
+        self.node = node
+        self.scenario = scenario
+        self.worker = worker
+        self.constraints = constraints
+        self.telemetry = telemetry
+        self.evaluator = evaluator
+        self.action_name = f"{node.get_namespace().rstrip('/')}/evaluate"
+        self._lock = threading.Lock()
+        self._busy = False
+        self._stopping = threading.Event()
+        self._idle = threading.Event()
+        self._idle.set()
+        self.evaluations = 0
+        self._status = node.create_publisher(WorkerStatus, names.WORKERS_TOPIC, qos.latched())
+        self._server = ActionServer(
+            node, Evaluate, "evaluate", execute_callback=self._execute,
+            goal_callback=self._on_goal, cancel_callback=self._on_cancel,
+            callback_group=ReentrantCallbackGroup())
+        self._timer = node.create_timer(heartbeat_period, self.publish_status,
+                                        callback_group=MutuallyExclusiveCallbackGroup())
+        self.publish_status()
+
+    # -- heartbeat ---------------------------------------------------------------------------
+    @property
+    def state(self) -> str:
+        """``stopping``, ``busy`` or ``idle``."""
+        if self._stopping.is_set():
+            return WorkerStatus.STATE_STOPPING
+        return WorkerStatus.STATE_BUSY if self._busy else WorkerStatus.STATE_IDLE
+
+    def publish_status(self) -> None:
+        """Publish the heartbeat now."""
+        self._status.publish(WorkerStatus(
+            stamp=self.node.get_clock().now().to_msg(),
+            node_name=self.node.get_fully_qualified_name(), action_name=self.action_name,
+            scenario=self.scenario.id, worker=self.worker, state=self.state,
+            evaluations=self.evaluations))
+
+    # -- goals -------------------------------------------------------------------------------
+    def _on_goal(self, request: Evaluate.Goal) -> GoalResponse:
+        with self._lock:
+            if self._busy or self._stopping.is_set():
+                return GoalResponse.REJECT
+            self._busy = True
+            self._idle.clear()
+        return GoalResponse.ACCEPT
+
+    def _on_cancel(self, goal_handle: ServerGoalHandle) -> CancelResponse:
+        return CancelResponse.ACCEPT
+
+    def _execute(self, goal_handle: ServerGoalHandle) -> Evaluate.Result:
+        self.publish_status()
+        design_id = goal_handle.request.design.id
+        failed = False
+        try:
+            result = self._evaluate(goal_handle)
+        except Exception as error:  # a bug must not take the worker down; retry elsewhere
+            self.node.get_logger().error(
+                f"evaluation of {design_id!r} failed:\n{traceback.format_exc()}")
+            result = EvaluationResult(scenario=self.scenario.id, status=Status.ERROR,
+                                      message=f"internal error: {type(error).__name__}: "
+                                              f"{error}")
+            failed = True
+        interrupted = result.status is Status.ERROR and result.message == CANCELLED
+        if interrupted and goal_handle.is_cancel_requested:
+            goal_handle.canceled()
+        elif interrupted or failed:
+            goal_handle.abort()
+        else:
+            goal_handle.succeed()
+        with self._lock:
+            self.evaluations += 1
+            self._busy = False
+            self._idle.set()
+        self.publish_status()
+        return Evaluate.Result(result=result_to_msg(
+            result, design_id, self.node.get_fully_qualified_name()))
+
+    def _evaluate(self, goal_handle: ServerGoalHandle) -> EvaluationResult:
+        request = goal_handle.request
+        if request.scenario != self.scenario.id:
+            return EvaluationResult(
+                scenario=request.scenario or self.scenario.id, status=Status.ERROR,
+                message=f"this worker serves scenario {self.scenario.id!r}, not "
+                        f"{request.scenario!r}")
+        try:
+            design = design_from_msg(request.design)
+        except RotError as error:
+            return EvaluationResult(scenario=self.scenario.id, status=Status.ERROR,
+                                    message=str(error))
+        observer = self._observer(goal_handle, design)
+
+        def should_stop() -> bool:
+            return goal_handle.is_cancel_requested or self._stopping.is_set()
+
+        return self.evaluator(design.concept, design.parameters, self.scenario,
+                              constraints=self.constraints, observer=observer,
+                              should_stop=should_stop)
+
+    def _observer(self, goal_handle: ServerGoalHandle, design: DesignSpec
+                  ) -> Callable[[Sample], None]:
+        """Feedback and telemetry of one goal, started lazily at its first sample."""
+        duration = self.scenario.duration
+        last_feedback = [0.0]
+        model: list[RoverModel | None] = [None]
+        telemetry = self.telemetry
+
+        def observe(sample: Sample) -> None:
+            now = time.monotonic()
+            if now - last_feedback[0] >= FEEDBACK_PERIOD:
+                last_feedback[0] = now
+                goal_handle.publish_feedback(Evaluate.Feedback(
+                    sim_time=sample.time, progress=min(sample.time / duration, 1.0)))
+            if telemetry is None:
+                return
+            if model[0] is None:
+                model[0] = self._begin_telemetry(telemetry, design)
+            telemetry.observe(sample)
+
+        return observe
+
+    def _begin_telemetry(self, telemetry: RoverTelemetry, design: DesignSpec) -> RoverModel:
+        model = get_concept(design.concept).build(design.parameters)
+        relief = None
+        if telemetry.wants_terrain():
+            relief = build_relief(self.scenario, model, default_components())
+        telemetry.begin(model, relief, soft=self.scenario.terrain is TerrainType.DEFORMABLE,
+                        origin_time=self.node.get_clock().now().nanoseconds * 1e-9)
+        return model
+
+    # -- shutdown ----------------------------------------------------------------------------
+    def close(self, timeout: float = 5.0) -> None:
+        """Refuse new goals, stop the running one, announce ``stopping``.
+
+        Args:
+            timeout: Time [s] to wait for a running evaluation to stop.
+        """
+        self._stopping.set()
+        self._idle.wait(timeout)
+        self.publish_status()
+        self._timer.cancel()
+        self._server.destroy()

@@ -1,0 +1,148 @@
+"""Watching a run from outside: counted results and generation summaries off the graph.
+
+A :class:`RunMonitor` is a small node in its own context (its own domain id) that
+subscribes to the optimizer's transient-local topics and keeps a :class:`Progress`:
+results counted, the last generation summarised, and the best aggregated objective
+(weighted sum of squared nominal-normalised objectives, as the optimizer scores it) among
+the designs whose every scenario ended ``ok``.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import os
+import threading
+from collections import defaultdict
+from dataclasses import dataclass
+
+import rclpy
+from rclpy.context import Context
+from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+from rclpy.node import Node
+
+from rot_interfaces.msg import EvaluationResult as ResultMsg
+from rot_interfaces.msg import GenerationSummary
+from rot_ros.optimize import NOMINAL_ID, Study, aggregate, normalise
+from rot_ros.ros import names, qos
+from rot_ros.ros.processes import DISCOVERY_RANGE_ENV
+
+
+@dataclass
+class Progress:
+    """What a monitor has seen of a run.
+
+    Attributes:
+        evaluations: Results counted (design x scenario).
+        generation: Last generation summarised (-1 before the nominal's).
+        pareto_size: Designs on the front after that generation.
+        hypervolume: Hypervolume after that generation.
+        best_aggregate: Best weighted sum of squared normalised objectives so far (None
+            until the nominal and one design have an ok result in every scenario; the
+            nominal itself scores the sum of the weights).
+        best_design: Id of the design that scores it.
+        failed: Results that did not end ``ok``.
+    """
+
+    evaluations: int = 0
+    generation: int = -1
+    pareto_size: int = 0
+    hypervolume: float = 0.0
+    best_aggregate: float | None = None
+    best_design: str = ""
+    failed: int = 0
+
+
+class RunMonitor:
+    """Subscribes to a run's results and summaries in a private context.
+
+    Args:
+        study: The study being run (objectives, senses, weights).
+        domain_id: ROS domain id of the graph.
+        network: Whether the graph's discovery reaches other hosts.
+    """
+
+    def __init__(self, study: Study, domain_id: int, *, network: bool = False) -> None:
+        # the discovery range is read from the environment when the context starts
+        os.environ[DISCOVERY_RANGE_ENV] = "SUBNET" if network else "LOCALHOST"
+        os.environ.pop("ROS_LOCALHOST_ONLY", None)
+        self.study = study
+        self.progress = Progress()
+        self._lock = threading.Lock()
+        self._seen: set[tuple[str, str]] = set()
+        self._raw: dict[str, dict[str, float]] = defaultdict(dict)
+        self._ok: dict[str, set[str]] = defaultdict(set)
+        self._nominal: dict[str, float] | None = None
+        self.context = Context()
+        rclpy.init(context=self.context, domain_id=domain_id)
+        self.node = Node("rot_optimize_monitor", context=self.context,
+                         start_parameter_services=False)
+        self.node.create_subscription(ResultMsg, names.RESULTS_TOPIC, self._on_result,
+                                      qos.log())
+        self.node.create_subscription(GenerationSummary, names.GENERATIONS_TOPIC,
+                                      self._on_summary, qos.log())
+        self._executor = SingleThreadedExecutor(context=self.context)
+        self._executor.add_node(self.node)
+        self._thread = threading.Thread(target=self._spin, name="monitor", daemon=True)
+        self._thread.start()
+
+    def _spin(self) -> None:
+        with contextlib.suppress(ExternalShutdownException):
+            self._executor.spin()
+
+    def snapshot(self) -> Progress:
+        """A copy of the progress so far."""
+        with self._lock:
+            return Progress(**vars(self.progress))
+
+    def _on_result(self, msg: ResultMsg) -> None:
+        key = (msg.design_id, msg.scenario)
+        with self._lock:
+            if key in self._seen:
+                return
+            self._seen.add(key)
+            self.progress.evaluations += 1
+            if msg.status != ResultMsg.STATUS_OK:
+                self.progress.failed += 1
+                return
+            spec = next((s for s in self.study.scenarios if s.id == msg.scenario), None)
+            if spec is None:
+                return
+            values = dict(zip(msg.objective_names, msg.objective_values, strict=False))
+            if not all(name in values for name in spec.objectives):
+                return
+            self._raw[msg.design_id].update(
+                (f"{spec.id}.{name}", float(values[name])) for name in spec.objectives)
+            self._ok[msg.design_id].add(spec.id)
+            self._score(msg.design_id)
+
+    def _score(self, design: str) -> None:
+        if len(self._ok[design]) < len(self.study.scenarios):
+            return
+        if design == NOMINAL_ID:
+            self._nominal = dict(self._raw[design])
+            for other in list(self._ok):
+                if other != NOMINAL_ID:
+                    self._score(other)
+        if self._nominal is None:
+            return
+        normalised = {key.id: normalise(self._raw[design][key.id], self._nominal[key.id],
+                                        key.sense) for key in self.study.objectives}
+        value = aggregate(normalised, self.study.aggregation.weights)
+        best = self.progress.best_aggregate
+        if best is None or value < best:
+            self.progress.best_aggregate = value
+            self.progress.best_design = design
+
+    def _on_summary(self, msg: GenerationSummary) -> None:
+        with self._lock:
+            if msg.generation >= self.progress.generation:
+                self.progress.generation = msg.generation
+                self.progress.pareto_size = msg.pareto_size
+                self.progress.hypervolume = msg.hypervolume
+
+    def close(self) -> None:
+        """Stop spinning and release the context."""
+        self._executor.shutdown(timeout_sec=2.0)
+        self.node.destroy_node()
+        self.context.try_shutdown()
+        self._thread.join(timeout=2.0)

@@ -1,0 +1,230 @@
+"""Start and stop the processes of a node graph (no ROS import).
+
+A graph runs on its own ROS domain with discovery limited to this host unless it is
+meant to reach other machines. Every process is started in its own session, so a
+Ctrl-C in the terminal reaches only the supervisor, which then stops its children in
+order: SIGINT (the nodes shut down cleanly), SIGTERM, and SIGKILL after timeouts.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import signal
+import subprocess
+import sys
+import time
+from collections.abc import Iterator, Mapping, Sequence
+from contextlib import contextmanager, suppress
+from dataclasses import dataclass
+from pathlib import Path
+from typing import IO
+
+import yaml
+
+DOMAIN_ID_ENV = "ROS_DOMAIN_ID"
+DISCOVERY_RANGE_ENV = "ROS_AUTOMATIC_DISCOVERY_RANGE"
+MAX_DOMAIN_ID = 101
+"""Highest domain id whose DDS ports are safe on Linux with any participant count."""
+
+
+def graph_environment(domain_id: int, *, network: bool = False,
+                      base: Mapping[str, str] | None = None) -> dict[str, str]:
+    """Environment of the processes of one graph.
+
+    Args:
+        domain_id: ROS domain id, 0 .. :data:`MAX_DOMAIN_ID`.
+        network: Let discovery reach other hosts of the subnet (else localhost only).
+        base: Environment to start from; ``os.environ`` when None.
+
+    Returns:
+        The environment, with ``ROS_DOMAIN_ID`` and ``ROS_AUTOMATIC_DISCOVERY_RANGE`` set
+        and the deprecated ``ROS_LOCALHOST_ONLY`` removed (it would override the range).
+
+    Raises:
+        ValueError: ``domain_id`` is out of range.
+    """
+    if not 0 <= domain_id <= MAX_DOMAIN_ID:
+        raise ValueError(f"ROS domain id must be in 0..{MAX_DOMAIN_ID}, got {domain_id}")
+    env = dict(os.environ if base is None else base)
+    env.pop("ROS_LOCALHOST_ONLY", None)
+    env[DOMAIN_ID_ENV] = str(domain_id)
+    env[DISCOVERY_RANGE_ENV] = "SUBNET" if network else "LOCALHOST"
+    env["PYTHONUNBUFFERED"] = "1"
+    return env
+
+
+def default_domain_id(pid: int | None = None) -> int:
+    """A domain id derived from a process id (1 .. 101), so parallel runs rarely share one."""
+    return 1 + (os.getpid() if pid is None else pid) % MAX_DOMAIN_ID
+
+
+def parameter_value(value: object) -> str:
+    """Write a value for ``--ros-args -p name:=value`` so that it parses back as the same type.
+
+    Args:
+        value: A bool, int, float, str or a list of one of these.
+
+    Raises:
+        TypeError: Another type.
+        ValueError: A non-finite float.
+    """
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, int):
+        return str(value)
+    if isinstance(value, float):
+        if not math.isfinite(value):
+            raise ValueError(f"parameter values must be finite, got {value}")
+        return repr(value)
+    if isinstance(value, str):
+        # quote strings that YAML would read as another type ("1", "true", "") or mangle
+        plain = value != "" and yaml.safe_load(value) == value and "," not in value \
+            and not value.startswith(("[", "{", "'", '"'))
+        return value if plain else yaml.safe_dump(value, default_style='"').strip()
+    if isinstance(value, list | tuple):
+        return "[" + ", ".join(parameter_value(item) for item in value) + "]"
+    raise TypeError(f"cannot pass {type(value).__name__} {value!r} as a ROS parameter")
+
+
+def node_command(module: str, parameters: Mapping[str, object], *,
+                 python: str | None = None) -> list[str]:
+    """Command line running a node module with parameters.
+
+    Args:
+        module: Python module with a ``main``, e.g. ``rot_ros.sim_node``.
+        parameters: Node parameter name -> value.
+        python: Interpreter; the running one when None.
+
+    Returns:
+        ``[python, -m, module, --ros-args, -p, name:=value, ...]``.
+    """
+    command = [python or sys.executable, "-m", module, "--ros-args"]
+    for name, value in parameters.items():
+        command += ["-p", f"{name}:={parameter_value(value)}"]
+    return command
+
+
+def parent_alive(parent_pid: int) -> bool:
+    """Whether the process that started this one is still its parent.
+
+    An orphan is adopted by another process (init or a subreaper), so comparing the
+    parent id is immune to process-id reuse.
+    """
+    return parent_pid <= 0 or os.getppid() == parent_pid
+
+
+@dataclass
+class ManagedProcess:
+    """A process of the graph.
+
+    Attributes:
+        name: Short name for messages and the log file, e.g. ``sim_C_w0``.
+        command: Its command line.
+        popen: The running process.
+        log_path: File receiving its stdout and stderr, or None.
+    """
+
+    name: str
+    command: list[str]
+    popen: subprocess.Popen
+    log_path: Path | None = None
+
+    @property
+    def returncode(self) -> int | None:
+        """Exit code, or None while it runs."""
+        return self.popen.poll()
+
+
+class ProcessGroup:
+    """The processes one supervisor started; stops all of them on exit.
+
+    Args:
+        env: Environment of every process.
+        log_dir: Folder of the per-process log files; None sends output to ours.
+    """
+
+    def __init__(self, env: Mapping[str, str], log_dir: Path | None = None) -> None:
+        self.env = dict(env)
+        self.log_dir = log_dir
+        self.processes: list[ManagedProcess] = []
+        self._logs: list[IO[bytes]] = []
+
+    def start(self, name: str, command: Sequence[str]) -> ManagedProcess:
+        """Start a process in its own session.
+
+        Args:
+            name: Short unique name.
+            command: Command line.
+
+        Returns:
+            The started process.
+        """
+        log_path = None
+        output: int | IO[bytes] | None = None
+        if self.log_dir is not None:
+            self.log_dir.mkdir(parents=True, exist_ok=True)
+            log_path = self.log_dir / f"{name}.log"
+            output = log_path.open("wb")
+            self._logs.append(output)
+        popen = subprocess.Popen(list(command), env=self.env, stdout=output,
+                                 stderr=subprocess.STDOUT if output is not None else None,
+                                 stdin=subprocess.DEVNULL, start_new_session=True)
+        process = ManagedProcess(name, list(command), popen, log_path)
+        self.processes.append(process)
+        return process
+
+    def running(self) -> list[ManagedProcess]:
+        """The processes that have not exited."""
+        return [p for p in self.processes if p.returncode is None]
+
+    def stop(self, processes: Sequence[ManagedProcess] | None = None, *,
+             interrupt_timeout: float = 10.0, terminate_timeout: float = 5.0) -> None:
+        """Stop processes: SIGINT, then SIGTERM, then SIGKILL, each after a timeout.
+
+        Args:
+            processes: Which ones; every process of the group when None.
+            interrupt_timeout: Time [s] given to a clean shutdown after SIGINT.
+            terminate_timeout: Time [s] given after SIGTERM.
+        """
+        targets = [p for p in (self.processes if processes is None else processes)
+                   if p.returncode is None]
+        for signal_number, timeout in ((signal.SIGINT, interrupt_timeout),
+                                       (signal.SIGTERM, terminate_timeout),
+                                       (signal.SIGKILL, 5.0)):
+            for process in targets:
+                if process.returncode is None:
+                    with suppress(ProcessLookupError):
+                        process.popen.send_signal(signal_number)
+            deadline = time.monotonic() + timeout
+            while any(p.returncode is None for p in targets) and time.monotonic() < deadline:
+                time.sleep(0.05)
+            targets = [p for p in targets if p.returncode is None]
+            if not targets:
+                break
+
+    def close(self) -> None:
+        """Stop every process and close the log files."""
+        self.stop()
+        for log in self._logs:
+            log.close()
+        self._logs.clear()
+
+    def __enter__(self) -> ProcessGroup:
+        return self
+
+    def __exit__(self, *exc_info: object) -> None:
+        self.close()
+
+
+@contextmanager
+def interrupt_as_exception() -> Iterator[None]:
+    """Turn SIGTERM into KeyboardInterrupt while inside, so that cleanup runs either way."""
+    def handler(signum: int, frame: object) -> None:
+        raise KeyboardInterrupt
+
+    previous = signal.signal(signal.SIGTERM, handler)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGTERM, previous)

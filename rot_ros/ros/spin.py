@@ -1,0 +1,117 @@
+"""Running a rot_ros node process: executor, clean shutdown, parent watch.
+
+Every node of the graph runs the same way: a :class:`~rclpy.executors.MultiThreadedExecutor`
+spins until the node says it is finished (its ``finished`` future completes), Ctrl-C or
+SIGTERM arrives (KeyboardInterrupt), or the context is shut down from outside
+(:class:`~rclpy.executors.ExternalShutdownException`). The node's ``close()`` runs before
+the context goes away, so it can still publish a last message (e.g. "stopping").
+"""
+
+from __future__ import annotations
+
+import signal
+import sys
+from collections.abc import Callable, Sequence
+from typing import Protocol
+
+import rclpy
+from rclpy.callback_groups import CallbackGroup
+from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor
+from rclpy.node import Node
+from rclpy.signals import SignalHandlerOptions
+from rclpy.task import Future
+
+from rot_ros.errors import RotError
+from rot_ros.ros.processes import parent_alive
+
+EXIT_OK = 0
+EXIT_FAILURE = 1
+EXIT_USAGE = 2
+EXIT_INTERRUPTED = 130
+PARENT_POLL_PERIOD = 0.5
+"""How often [s] a node checks that the process that started it is alive."""
+
+
+class GraphNode(Protocol):
+    """What :func:`run_node` needs from a node object."""
+
+    finished: Future
+
+    def close(self) -> None:
+        """Stop work and publish any last message (the context is still valid)."""
+
+    def destroy_node(self) -> None:
+        """Release the node's ROS entities."""
+
+
+def watch_parent(node: Node, parent_pid: int, on_lost: Callable[[], None],
+                 callback_group: CallbackGroup | None = None) -> None:
+    """Call ``on_lost`` once the process ``parent_pid`` is no longer this one's parent.
+
+    Args:
+        node: Node owning the polling timer.
+        parent_pid: The parent's pid; <= 0 disables the watch.
+        on_lost: Called once, from an executor thread.
+        callback_group: Group of the timer.
+    """
+    if parent_pid <= 0:
+        return
+    fired = []
+
+    def poll() -> None:
+        if not fired and not parent_alive(parent_pid):
+            fired.append(True)
+            node.get_logger().warning(f"parent process {parent_pid} is gone; shutting down")
+            on_lost()
+
+    node.create_timer(PARENT_POLL_PERIOD, poll, callback_group=callback_group)
+
+
+def _terminate_as_interrupt(signum: int, frame: object) -> None:
+    raise KeyboardInterrupt
+
+
+def run_node(make_node: Callable[[], GraphNode], name: str,
+             argv: Sequence[str] | None = None) -> int:
+    """Initialise rclpy, build a node, spin it and shut everything down.
+
+    Args:
+        make_node: Builds the node (after ``rclpy.init``); a RotError means bad input.
+        name: Program name for error messages.
+        argv: Command line (with ``--ros-args``); ``sys.argv`` when None.
+
+    Returns:
+        The process exit code: 0 when the node finished, 2 on bad input, 130 when
+        interrupted, 1 when the node failed.
+    """
+    rclpy.init(args=list(sys.argv if argv is None else argv),
+               signal_handler_options=SignalHandlerOptions.NO)
+    signal.signal(signal.SIGTERM, _terminate_as_interrupt)
+    node = None
+    code = EXIT_OK
+    executor = MultiThreadedExecutor()
+    try:
+        node = make_node()
+        executor.add_node(node)
+        executor.spin_until_future_complete(node.finished)
+        outcome = node.finished.result() if node.finished.done() else None
+        code = int(outcome) if isinstance(outcome, int) else EXIT_OK
+    except RotError as error:
+        print(f"{name}: error: {error}", file=sys.stderr)
+        code = EXIT_USAGE
+    except KeyboardInterrupt:
+        code = EXIT_INTERRUPTED
+    except ExternalShutdownException:
+        code = EXIT_OK
+    finally:
+        if node is not None:
+            try:
+                node.close()
+            except Exception as error:  # a failing cleanup must not hide the exit code
+                print(f"{name}: error while closing: {error}", file=sys.stderr)
+                code = code or EXIT_FAILURE
+        executor.shutdown(timeout_sec=5.0)
+        if node is not None:
+            node.destroy_node()
+        rclpy.try_shutdown()
+    return code

@@ -1,0 +1,242 @@
+"""Telemetry of a simulated rover as standard ROS messages, at a decimated rate.
+
+Topics below the sim node's namespace (e.g. ``/rot/sim/C/w0``):
+
+============================  ===============================  ==========================
+topic                         type                             content
+============================  ===============================  ==========================
+``robot_description``         std_msgs/String (latched)        the design's URDF
+``odom``                      nav_msgs/Odometry                base pose in ``odom``;
+                                                               twist in ``base_link``
+``joint_states``              sensor_msgs/JointState           moving joints' positions
+``imu``                       sensor_msgs/Imu                  base orientation, body
+                                                               rates, specific force
+``wheel_forces/<wheel>``      geometry_msgs/WrenchStamped      ground force on the wheel,
+                                                               ``odom`` axes [N]
+``tf``                        tf2_msgs/TFMessage               ``odom`` -> ``base_link``
+                                                               and the moving joints
+``tf_static`` (latched)       tf2_msgs/TFMessage               the fixed joints
+``terrain`` (latched)         visualization_msgs/MarkerArray   relief mesh
+``ruts``                      visualization_msgs/MarkerArray   ruts (soft soil)
+============================  ===============================  ==========================
+
+Header stamps are the run's start time plus the simulated time of the sample, so the
+messages of a run are spaced by simulated time whatever the speed of the simulation.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from geometry_msgs.msg import TransformStamped, WrenchStamped
+from nav_msgs.msg import Odometry
+from rclpy.node import Node
+from sensor_msgs.msg import Imu, JointState
+from std_msgs.msg import String
+from tf2_msgs.msg import TFMessage
+from visualization_msgs.msg import MarkerArray
+
+from rot_ros.ros import qos
+from rot_ros.ros.convert import time_msg
+from rot_ros.ros.frames import FrameTree, Transform, quaternion_conjugate, rotate_vector
+from rot_ros.ros.markers import delete_all, rut_grid_marker, rut_track_markers, terrain_marker
+from rot_ros.rovers import RoverModel
+from rot_ros.sim.trace import Sample
+from rot_ros.terrain import Relief
+from rot_ros.terramechanics import SoilGrid
+
+WORLD_FRAME = "odom"
+MAX_TRACK_POINTS = 5000
+"""Rut points kept per wheel (a long drive forgets its oldest ruts)."""
+RUTS_PERIOD = 1.0
+"""Simulated time [s] between two rut markers at least (they grow with the run)."""
+
+
+def _transform_msg(transform: Transform, stamp) -> TransformStamped:
+    msg = TransformStamped()
+    msg.header.stamp = stamp
+    msg.header.frame_id = transform.parent
+    msg.child_frame_id = transform.child
+    t, q = transform.translation, transform.rotation
+    msg.transform.translation.x, msg.transform.translation.y, msg.transform.translation.z = (
+        float(t[0]), float(t[1]), float(t[2]))
+    (msg.transform.rotation.x, msg.transform.rotation.y, msg.transform.rotation.z,
+     msg.transform.rotation.w) = (float(q[0]), float(q[1]), float(q[2]), float(q[3]))
+    return msg
+
+
+def _set_vector(target, values: np.ndarray) -> None:
+    target.x, target.y, target.z = (float(values[0]), float(values[1]), float(values[2]))
+
+
+def _set_quaternion(target, values: np.ndarray) -> None:
+    target.x, target.y, target.z, target.w = (float(values[0]), float(values[1]),
+                                              float(values[2]), float(values[3]))
+
+
+class RoverTelemetry:
+    """Publishes the samples of runs under one namespace.
+
+    Call :meth:`begin` at the start of each run (a new design or a reset), then
+    :meth:`observe` with every sample; messages go out when at least ``1 / rate_hz`` of
+    simulated time has passed since the last ones.
+
+    Args:
+        node: The node that owns the publishers.
+        namespace: Absolute namespace, e.g. ``/rot/sim/C/w0``.
+        rate_hz: Messages per second of simulated time; 0 publishes nothing but the
+            latched topics.
+    """
+
+    def __init__(self, node: Node, namespace: str, rate_hz: float) -> None:
+        if not rate_hz >= 0.0:
+            raise ValueError(f"telemetry rate must be >= 0 Hz, got {rate_hz}")
+        self.node = node
+        self.namespace = namespace.rstrip("/")
+        self.period = 1.0 / rate_hz if rate_hz > 0.0 else float("inf")
+        topic = self._topic
+        self._description = node.create_publisher(String, topic("robot_description"),
+                                                  qos.latched())
+        self._tf_static = node.create_publisher(TFMessage, topic("tf_static"), qos.latched())
+        self._terrain = node.create_publisher(MarkerArray, topic("terrain"), qos.latched())
+        self._odom = node.create_publisher(Odometry, topic("odom"), qos.telemetry())
+        self._joints = node.create_publisher(JointState, topic("joint_states"), qos.telemetry())
+        self._imu = node.create_publisher(Imu, topic("imu"), qos.telemetry())
+        self._tf = node.create_publisher(TFMessage, topic("tf"), qos.telemetry(100))
+        self._ruts = node.create_publisher(MarkerArray, topic("ruts"), qos.telemetry(2))
+        self._wheel_publishers: dict[str, object] = {}
+        self._frames: FrameTree | None = None
+        self._wheels: list[str] = []
+        self._widths: list[float] = []
+        self._origin = 0.0
+        self._last_published = -float("inf")
+        self._last_ruts = -float("inf")
+        self._previous: Sample | None = None
+        self._acceleration = np.zeros(3)
+        self._tracks: list[list[np.ndarray]] = []
+
+    def _topic(self, name: str) -> str:
+        return f"{self.namespace}/{name}"
+
+    def wants_terrain(self) -> bool:
+        """Whether anyone listens to the terrain (building its mesh takes a while)."""
+        return self._terrain.get_subscription_count() > 0
+
+    def begin(self, model: RoverModel, relief: Relief | None, *, soft: bool,
+              origin_time: float) -> None:
+        """Start a run: publish the URDF, static frames and terrain (latched).
+
+        Args:
+            model: The rover of the run.
+            relief: Its terrain, or None to leave the terrain topic as it is.
+            soft: Deformable ground (terrain colour, ruts).
+            origin_time: Stamp [s] of simulated time zero.
+        """
+        self._frames = FrameTree(model.urdf)
+        self._wheels = [w.name for w in model.wheels]
+        self._widths = [w.width for w in model.wheels]
+        self._origin = origin_time
+        self._last_published = -float("inf")
+        self._last_ruts = -float("inf")
+        self._previous = None
+        self._acceleration = np.zeros(3)
+        self._tracks = [[] for _ in self._wheels]
+        for name in self._wheels:
+            if name not in self._wheel_publishers:
+                self._wheel_publishers[name] = self.node.create_publisher(
+                    WrenchStamped, self._topic(f"wheel_forces/{name}"), qos.telemetry())
+        stamp = time_msg(origin_time)
+        self._description.publish(String(data=model.urdf))
+        zeros = np.zeros(len(self._frames.joints))
+        self._tf_static.publish(TFMessage(transforms=[
+            _transform_msg(t, stamp) for t in self._frames.joint_transforms(zeros, moving=False)]))
+        self._ruts.publish(MarkerArray(markers=[delete_all(WORLD_FRAME, stamp, "ruts")]))
+        if relief is not None:
+            self._terrain.publish(MarkerArray(markers=[
+                terrain_marker(relief, WORLD_FRAME, stamp, soft=soft)]))
+
+    def observe(self, sample: Sample, grid: SoilGrid | None = None,
+                relief: Relief | None = None) -> bool:
+        """Take one sample of the run; publish when the telemetry period has passed.
+
+        Args:
+            sample: The rover's state.
+            grid: Soil grid of the run, for ruts drawn from the soil itself.
+            relief: Undisturbed surface under ``grid``.
+
+        Returns:
+            Whether messages were published.
+        """
+        if self._frames is None:
+            raise RuntimeError("RoverTelemetry.observe() before begin()")
+        previous = self._previous
+        if previous is not None and sample.time > previous.time:
+            self._acceleration = ((sample.base_linear_velocity - previous.base_linear_velocity)
+                                  / (sample.time - previous.time))
+        self._previous = sample
+        if grid is None:
+            for track, point, sinkage in zip(self._tracks, sample.contact_points,
+                                             sample.sinkage, strict=True):
+                if sinkage > 0.0:
+                    track.append(point)
+                    del track[:-MAX_TRACK_POINTS]
+        if sample.time - self._last_published < self.period - 1e-9:
+            return False
+        self._last_published = sample.time
+        self.publish(sample, grid, relief)
+        return True
+
+    def publish(self, sample: Sample, grid: SoilGrid | None = None,
+                relief: Relief | None = None) -> None:
+        """Publish the messages of one sample now (no decimation)."""
+        frames = self._frames
+        assert frames is not None
+        stamp = time_msg(self._origin + sample.time)
+        position, orientation = frames.root_pose(sample.base_position, sample.base_orientation)
+        to_body = quaternion_conjugate(orientation)
+
+        odom = Odometry(child_frame_id=frames.root)
+        odom.header.stamp = stamp
+        odom.header.frame_id = WORLD_FRAME
+        _set_vector(odom.pose.pose.position, position)
+        _set_quaternion(odom.pose.pose.orientation, orientation)
+        _set_vector(odom.twist.twist.linear, rotate_vector(to_body, sample.base_linear_velocity))
+        _set_vector(odom.twist.twist.angular,
+                    rotate_vector(to_body, sample.base_angular_velocity))
+        self._odom.publish(odom)
+
+        imu = Imu()
+        imu.header.stamp = stamp
+        imu.header.frame_id = frames.root
+        _set_quaternion(imu.orientation, orientation)
+        _set_vector(imu.angular_velocity, rotate_vector(to_body, sample.base_angular_velocity))
+        # an accelerometer measures acceleration minus gravity (at rest: 1 g upwards)
+        _set_vector(imu.linear_acceleration,
+                    rotate_vector(to_body, self._acceleration - sample.gravity))
+        self._imu.publish(imu)
+
+        joints = JointState(name=frames.moving_joint_names,
+                            position=frames.moving_positions(sample.joint_positions).tolist())
+        joints.header.stamp = stamp
+        self._joints.publish(joints)
+
+        for name, force in zip(self._wheels, sample.wheel_forces, strict=True):
+            wrench = WrenchStamped()
+            wrench.header.stamp = stamp
+            wrench.header.frame_id = WORLD_FRAME
+            _set_vector(wrench.wrench.force, force)
+            self._wheel_publishers[name].publish(wrench)
+
+        base = Transform(WORLD_FRAME, frames.root, position, orientation)
+        transforms = [base, *frames.joint_transforms(sample.joint_positions, moving=True)]
+        self._tf.publish(TFMessage(transforms=[_transform_msg(t, stamp) for t in transforms]))
+
+        if sample.time - self._last_ruts < max(self.period, RUTS_PERIOD) - 1e-9:
+            return
+        self._last_ruts = sample.time
+        if grid is not None and relief is not None:
+            self._ruts.publish(MarkerArray(markers=[
+                rut_grid_marker(grid, relief, WORLD_FRAME, stamp)]))
+        elif any(self._tracks):
+            tracks = [np.array(track) if track else np.zeros((0, 3)) for track in self._tracks]
+            self._ruts.publish(MarkerArray(markers=rut_track_markers(
+                tracks, self._widths, WORLD_FRAME, stamp)))
