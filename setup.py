@@ -11,7 +11,7 @@ HERE = Path(__file__).parent
 def tree_data_files(folder: str, target: str) -> list[tuple[str, list[str]]]:
     """List ``(install_dir, files)`` pairs that copy ``folder`` below ``share/rot_ros/target``."""
     pairs = []
-    for directory in sorted(p for p in (HERE / folder).rglob("*") if p.is_dir()) + [HERE / folder]:
+    for directory in [*sorted(p for p in (HERE / folder).rglob("*") if p.is_dir()), HERE / folder]:
         files = sorted(str(f.relative_to(HERE)) for f in directory.iterdir() if f.is_file())
         if files:
             rel = directory.relative_to(HERE / folder)

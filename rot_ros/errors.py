@@ -36,5 +36,5 @@ class PhysicsError(RotError):
     """A physical model has no solution for its input (e.g. the soil cannot bear a load)."""
 
 
-class SimulationDiverged(RotError):
+class SimulationDivergedError(RotError):
     """A simulation produced non-finite or exploding states."""

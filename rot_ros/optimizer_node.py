@@ -37,7 +37,6 @@ from rclpy.task import Future
 
 from rot_interfaces.msg import Design, GenerationSummary
 from rot_interfaces.msg import EvaluationResult as ResultMsg
-from rot_ros.config import read_yaml_mapping
 from rot_ros.errors import ConfigError, RotError
 from rot_ros.optimize import Candidate, Optimization, Study, load_study
 from rot_ros.optimize import GenerationSummary as CoreSummary
@@ -88,11 +87,30 @@ def parallel_efficiency(evaluation_wall_time: float, wall_time: float, workers: 
     return evaluation_wall_time / (wall_time * slots)
 
 
-def write_json(path: Path, data: Mapping) -> None:
-    """Write JSON atomically (a reader never sees half a file)."""
+def write_json(path: Path, data: Mapping, *, indent: int | None = 2) -> None:
+    """Write JSON atomically (a reader never sees half a file).
+
+    Args:
+        path: Target file.
+        data: JSON-ready mapping (finite floats only).
+        indent: Indentation; None writes one compact line (large checkpoints).
+    """
     temporary = path.with_suffix(path.suffix + ".tmp")
-    temporary.write_text(json.dumps(data, indent=2, allow_nan=False) + "\n", encoding="utf-8")
+    temporary.write_text(json.dumps(data, indent=indent, allow_nan=False) + "\n",
+                         encoding="utf-8")
     temporary.replace(path)
+
+
+def read_checkpoint(path: Path) -> dict:
+    """Read a checkpoint written by the optimizer node.
+
+    Raises:
+        ConfigError: Unreadable or not JSON.
+    """
+    try:
+        return json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, ValueError) as error:
+        raise ConfigError(f"{path}: not a readable checkpoint ({error})") from None
 
 
 def apply_overrides(study: Study, *, population: int, generations: int, seed: int) -> Study:
@@ -195,7 +213,7 @@ class OptimizerNode(Node):
         study = self.study
         checkpoint = self.out / CHECKPOINT_FILE
         if self.resume and checkpoint.is_file():
-            optimization = Optimization.restore(study, read_yaml_mapping(checkpoint))
+            optimization = Optimization.restore(study, read_checkpoint(checkpoint))
             self.get_logger().info(f"resumed from {checkpoint} at generation "
                                    f"{optimization.generation}")
         else:
@@ -209,17 +227,43 @@ class OptimizerNode(Node):
         while not optimization.done and not self._stop.is_set():
             candidates = optimization.ask()
             keys = self._run_generation(optimization, candidates)
-            results = self.dispatcher.wait_all(keys, stop=self._stop)
+            results = self._gather(keys)
             if self._stop.is_set():
                 break
             summary = optimization.tell({k: r.result for k, r in results.items()})
             if summary.generation == 0:
                 self._set_timeouts(results)
             self._publish_summary(summary)
-            write_json(checkpoint, optimization.checkpoint())
+            write_json(checkpoint, optimization.checkpoint(), indent=None)
             self.get_logger().info(
                 f"generation {summary.generation}: {summary.evaluations} evaluations, "
                 f"{summary.pareto_size} on the front, hypervolume {summary.hypervolume:.4g}")
+
+    def _gather(self, keys: list[JobKey]) -> dict[JobKey, WorkerResult]:
+        """Wait for the results of ``keys``, unless a scenario stays without workers.
+
+        Raises:
+            RotError: Jobs of a scenario wait while no worker of it has been alive for
+                ``discovery_timeout_s``.
+        """
+        orphaned: dict[str, float] = {}  # scenario -> since when it has no worker
+        while True:
+            results = self.dispatcher.wait_all(keys, timeout=1.0, stop=self._stop)
+            if len(results) == len(keys) or self._stop.is_set():
+                return results
+            now = time.monotonic()
+            for scenario in {key[1] for key in keys if key not in results}:
+                if self.dispatcher.live_workers(scenario):
+                    orphaned.pop(scenario, None)
+                else:
+                    orphaned.setdefault(scenario, now)
+            gone = sorted(s for s, since in orphaned.items()
+                          if now - since > self.discovery_timeout)
+            if gone:
+                raise RotError(f"no sim node has served scenario(s) {', '.join(gone)} for "
+                               f"{self.discovery_timeout:g} s; start one with: ros2 run "
+                               f"rot_ros sim_node --ros-args -p "
+                               f"scenario:={self.study.scenario(gone[0]).source}")
 
     def _require_workers(self, scenario_ids: Sequence[str]) -> None:
         missing = self.dispatcher.wait_for_workers(scenario_ids, self.discovery_timeout,
@@ -227,31 +271,35 @@ class OptimizerNode(Node):
         if missing and not self._stop.is_set():
             raise RotError(f"no sim node serves scenario(s) {', '.join(missing)} after "
                            f"{self.discovery_timeout:g} s (start them with: ros2 run rot_ros "
-                           f"sim_node --ros-args -p scenario:={missing[0]})")
+                           f"sim_node --ros-args -p scenario:="
+                           f"{self.study.scenario(missing[0]).source})")
 
     def _run_generation(self, optimization: Optimization, candidates: list[Candidate]
                         ) -> list[JobKey]:
-        """Publish the designs, settle the infeasible ones here, dispatch the rest."""
+        """Publish the designs, settle the infeasible ones here, dispatch the rest.
+
+        Each design's jobs are submitted as soon as it is checked, so the workers start
+        while the next designs are checked.
+        """
         pending = set(optimization.pending_jobs())
-        jobs = []
         for candidate in candidates:
             design = DesignSpec(candidate.design_id, candidate.generation, self.study.rover,
                                 dict(candidate.parameters))
             self._designs.publish(design_to_msg(design))
+            keys = [(candidate.design_id, spec.id) for spec in self.study.scenarios
+                    if (candidate.design_id, spec.id) in pending]
+            if not keys:
+                continue
             reasons = self._infeasibility(optimization, candidate)
-            for spec in self.study.scenarios:
-                key = (candidate.design_id, spec.id)
-                if key not in pending:
-                    continue
-                if reasons:
-                    result = EvaluationResult(scenario=spec.id, status=Status.INFEASIBLE,
-                                              message=reasons)
-                    worker = WorkerResult(candidate.design_id, self.get_fully_qualified_name(),
-                                          result)
-                    self.dispatcher.record(key, worker)
-                else:
-                    jobs.append(Job(design, spec.id, self._timeout(spec.id)))
-        self.dispatcher.submit(jobs)
+            if not reasons:
+                self.dispatcher.submit(Job(design, scenario, self._timeout(scenario))
+                                       for _, scenario in keys)
+                continue
+            for key in keys:
+                result = EvaluationResult(scenario=key[1], status=Status.INFEASIBLE,
+                                          message=reasons)
+                self.dispatcher.record(key, WorkerResult(
+                    candidate.design_id, self.get_fully_qualified_name(), result))
         return [job for job in optimization.jobs(candidates) if job in pending]
 
     def _infeasibility(self, optimization: Optimization, candidate: Candidate) -> str:
@@ -337,7 +385,7 @@ def _finite(value: object) -> object:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of ``optimizer_node``."""
-    return run_node(OptimizerNode, NODE_NAME, argv)
+    return run_node(OptimizerNode, "optimizer_node", argv)
 
 
 if __name__ == "__main__":

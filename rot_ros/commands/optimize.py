@@ -16,18 +16,38 @@ import os
 import sys
 import time
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import yaml
 
 from rot_ros.errors import ConfigError, UnknownNameError
+
+if TYPE_CHECKING:  # ROS modules load only when the command runs (``rot --help`` needs none)
+    from rot_ros.optimize import Study
+    from rot_ros.ros.monitor import RunMonitor
+    from rot_ros.ros.processes import ManagedProcess
 
 REFERENCE_ROVERS = ("exomars", "rocker_bogie")
 DEFAULT_STUDY = "demo"
 RECORDER_MODULE = "rot_ros.recorder_node"
 """Started with ``out``, ``study`` and ``parent_pid`` parameters when it can be imported."""
 MAX_RESTARTS = 3
-"""Times a sim node that exits on its own is started again during a run."""
+"""Times a sim node that fails on its own is started again during a run."""
+EXIT_USAGE = 2
 EXIT_INTERRUPTED = 130
+
+
+class GraphError(Exception):
+    """A process of the graph failed for good.
+
+    Args:
+        message: What failed, with the end of its log.
+        code: Exit code for ``rot optimize``.
+    """
+
+    def __init__(self, message: str, code: int) -> None:
+        super().__init__(message)
+        self.code = code
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -55,7 +75,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                         help="let discovery reach other hosts (workers started elsewhere on "
                              "the same domain join the run)")
     parser.add_argument("--domain-id", type=int,
-                        help="ROS domain id (default: derived from this process id, 1..101)")
+                        help="ROS domain id, 0..232 (default: derived from this process id, "
+                             "1..101)")
     parser.add_argument("--job-timeout", type=float, default=0.0, metavar="S",
                         help="seconds before a job is re-dispatched (default: automatic)")
     parser.add_argument("--resume", action="store_true",
@@ -115,18 +136,17 @@ def run(args: argparse.Namespace) -> int:
     """Run ``rot optimize``."""
     check_arguments(args)
     path = study_path(args)
+    try:
+        from rot_ros.optimizer_node import apply_overrides
+    except ImportError:
+        raise ConfigError("rot optimize needs ROS 2 (rclpy and rot_interfaces); install with "
+                          "`make install` and run .venv/bin/rot") from None
     from rot_ros.optimize import load_study, resolve_design_space
 
-    study = load_study(path)
-    overrides = {"population": args.population, "generations": args.generations,
-                 "seed": args.seed}
-    study = _with_overrides(study, overrides)
+    study = apply_overrides(load_study(path), population=args.population or 0,
+                            generations=args.generations or 0,
+                            seed=-1 if args.seed is None else args.seed)
     resolve_design_space(study)  # a study that does not fit its rover fails here, not later
-    try:
-        import rclpy  # noqa: F401
-    except ImportError:
-        raise ConfigError("rot optimize needs ROS 2 (rclpy); install with `make install` and "
-                          "run .venv/bin/rot") from None
     out = Path(args.out) if args.out else Path("rot_out") / study.name
     try:
         out.mkdir(parents=True, exist_ok=True)
@@ -135,119 +155,167 @@ def run(args: argparse.Namespace) -> int:
     return _run_graph(args, path.resolve(), study, out.resolve())
 
 
-def _with_overrides(study, overrides: dict[str, int | None]):
-    import dataclasses
-
-    changes = {k: v for k, v in overrides.items() if v is not None}
-    return dataclasses.replace(study, **changes) if changes else study
-
-
-def _run_graph(args: argparse.Namespace, path: Path, study, out: Path) -> int:
-    from rot_ros.ros.monitor import RunMonitor
-    from rot_ros.ros.processes import (
-        ProcessGroup,
-        default_domain_id,
-        graph_environment,
-        interrupt_as_exception,
-        node_command,
-    )
+def _run_graph(args: argparse.Namespace, path: Path, study: Study, out: Path) -> int:
+    from rot_ros.ros.processes import default_domain_id, graph_environment
 
     domain = args.domain_id if args.domain_id is not None else default_domain_id()
-    env = graph_environment(domain, network=args.network)
-    me = os.getpid()
-    constraints = yaml.safe_dump(dict(study.constraints), default_flow_style=True).strip() \
-        if study.constraints else ""
-    sim_commands = {}
-    for spec in study.scenarios:
-        for worker in range(args.workers):
-            sim_commands[f"sim_{spec.id}_w{worker}"] = node_command("rot_ros.sim_node", {
-                "scenario": spec.source, "worker": worker, "constraints": constraints,
-                "parent_pid": me})
-    optimizer_command = node_command("rot_ros.optimizer_node", {
-        "study": str(path), "out": str(out), "population": study.population,
-        "generations": study.generations, "seed": study.seed,
-        "job_timeout_s": float(args.job_timeout), "resume": bool(args.resume),
-        "parent_pid": me})
-    total = (1 + study.population * study.generations) * len(study.scenarios)
     print(f"rot optimize: study {study.name} ({study.rover}), {len(study.scenarios)} "
           f"scenarios x {args.workers} worker(s), population {study.population}, "
           f"{study.generations} generation(s); ROS domain {domain}"
           f"{' (network)' if args.network else ' (localhost)'}; output {out}")
-    group = ProcessGroup(env, out / "logs")
-    monitor = None
-    restarts: dict[str, int] = {}
-    try:
-        with interrupt_as_exception():
-            sims = {name: group.start(name, command) for name, command in sim_commands.items()}
-            if importlib.util.find_spec(RECORDER_MODULE) is not None:
-                group.start("recorder", node_command(RECORDER_MODULE, {
-                    "out": str(out), "study": str(path), "parent_pid": me}))
-            optimizer = group.start("optimizer", optimizer_command)
-            monitor = RunMonitor(study, domain, network=args.network)
-            code = _watch(optimizer, sims, group, sim_commands, restarts, monitor, total,
-                          quiet=args.quiet or not sys.stdout.isatty())
-    except KeyboardInterrupt:
-        print("rot optimize: interrupted; stopping the graph", file=sys.stderr)
-        optimizer_running = [p for p in group.running() if p.name == "optimizer"]
-        group.stop(optimizer_running)  # first, so that it writes the partial summary
-        code = EXIT_INTERRUPTED
-    finally:
-        group.close()
-        if monitor is not None:
-            monitor.close()
+    supervisor = GraphSupervisor(args, path, study, out,
+                                 graph_environment(domain, network=args.network), domain)
+    code = supervisor.run(quiet=args.quiet or not sys.stdout.isatty())
     summary = out / "summary.json"
     if code == 0:
         _print_result(summary)
-    elif code != EXIT_INTERRUPTED:
-        log = out / "logs" / "optimizer.log"
-        print(f"rot optimize: error: the optimizer failed ({_last_error(log)}); see {log}",
-              file=sys.stderr)
     if summary.is_file():
         print(f"rot optimize: summary in {summary}")
     return code
 
 
-def _watch(optimizer, sims: dict, group, commands: dict, restarts: dict, monitor, total: int,
-           *, quiet: bool) -> int:
-    """Wait for the optimizer, restarting sim nodes that die; show progress. Returns its code."""
-    from rich.progress import (
-        BarColumn,
-        MofNCompleteColumn,
-        Progress,
-        TextColumn,
-        TimeElapsedColumn,
-    )
+class GraphSupervisor:
+    """Starts the graph's processes, watches them and stops them all at the end.
 
-    columns = [TextColumn("[bold]{task.description}"), BarColumn(), MofNCompleteColumn(),
-               TextColumn("evaluations"), TimeElapsedColumn(), TextColumn("{task.fields[best]}")]
-    last_generation = -1
-    with Progress(*columns, disable=quiet, transient=False) as bar:
-        task = bar.add_task("nominal", total=total, best="")
-        while optimizer.returncode is None:
-            for name, process in list(sims.items()):
-                if process.returncode is not None and restarts.get(name, 0) < MAX_RESTARTS:
-                    restarts[name] = restarts.get(name, 0) + 1
-                    print(f"rot optimize: {name} exited with code {process.returncode}; "
-                          f"restarting it", file=sys.stderr)
-                    sims[name] = group.start(name, commands[name])
-            progress = monitor.snapshot()
-            best = (f"best Σf² {progress.best_aggregate:.3g} ({progress.best_design})"
-                    if progress.best_aggregate is not None else "")
-            front = f", front {progress.pareto_size}" if progress.generation >= 0 else ""
-            bar.update(task, completed=progress.evaluations,
-                       description=f"gen {max(progress.generation + 1, 0)}", best=best + front)
-            if quiet and progress.generation > last_generation:
-                last_generation = progress.generation
-                print(f"rot optimize: generation {progress.generation} done, "
-                      f"{progress.evaluations}/{total} evaluations{front} {best}".rstrip(),
-                      flush=True)
-            time.sleep(0.2)
-        progress = monitor.snapshot()
-        bar.update(task, completed=progress.evaluations)
-    return optimizer.returncode
+    Args:
+        args: The command line.
+        path: The study file.
+        study: The study, overrides applied.
+        out: Output folder.
+        env: Environment of the processes (domain, discovery range).
+        domain: ROS domain id.
+    """
+
+    def __init__(self, args: argparse.Namespace, path: Path, study: Study, out: Path,
+                 env: dict[str, str], domain: int) -> None:
+        from rot_ros.ros.processes import ProcessGroup, node_command
+
+        self.study = study
+        self.domain = domain
+        self.network = args.network
+        self.group = ProcessGroup(env, out / "logs")
+        me = os.getpid()
+        constraints = yaml.safe_dump(dict(study.constraints), default_flow_style=True).strip() \
+            if study.constraints else ""
+        self.sim_commands = {
+            f"sim_{spec.id}_w{worker}": node_command("rot_ros.sim_node", {
+                "scenario": spec.source, "worker": worker, "constraints": constraints,
+                "parent_pid": me})
+            for spec in study.scenarios for worker in range(args.workers)}
+        self.optimizer_command = node_command("rot_ros.optimizer_node", {
+            "study": str(path), "out": str(out), "population": study.population,
+            "generations": study.generations, "seed": study.seed,
+            "job_timeout_s": float(args.job_timeout), "resume": bool(args.resume),
+            "parent_pid": me})
+        self.recorder_command = node_command(RECORDER_MODULE, {
+            "out": str(out), "study": str(path), "parent_pid": me}) \
+            if importlib.util.find_spec(RECORDER_MODULE) is not None else None
+        self.total = (1 + study.population * study.generations) * len(study.scenarios)
+        self.sims: dict[str, ManagedProcess] = {}
+        self.restarts: dict[str, int] = {}
+
+    def run(self, *, quiet: bool) -> int:
+        """Run the study to its end, Ctrl-C or a failure; stop every process.
+
+        Returns:
+            0 when the study is done, 130 when interrupted, 2 or 1 when a process failed.
+        """
+        from rot_ros.ros.monitor import RunMonitor
+        from rot_ros.ros.processes import interrupt_as_exception
+
+        monitor = None
+        try:
+            with interrupt_as_exception():
+                self.sims = {name: self.group.start(name, command)
+                             for name, command in self.sim_commands.items()}
+                if self.recorder_command is not None:
+                    self.group.start("recorder", self.recorder_command)
+                optimizer = self.group.start("optimizer", self.optimizer_command)
+                monitor = RunMonitor(self.study, self.domain, network=self.network)
+                self._watch(optimizer, monitor, quiet=quiet)
+                return 0
+        except KeyboardInterrupt:
+            print("rot optimize: interrupted; stopping the graph", file=sys.stderr)
+            self._stop_optimizer_first()
+            return EXIT_INTERRUPTED
+        except GraphError as failure:
+            print(f"rot optimize: error: {failure}", file=sys.stderr)
+            self._stop_optimizer_first()
+            return failure.code
+        finally:
+            self.group.close()
+            if monitor is not None:
+                monitor.close()
+
+    def _watch(self, optimizer: ManagedProcess, monitor: RunMonitor, *, quiet: bool) -> None:
+        """Wait for the optimizer, restarting sim nodes that fail; show progress.
+
+        Raises:
+            GraphError: The optimizer failed, or a sim node failed on bad input or more
+                than :data:`MAX_RESTARTS` times.
+        """
+        from rich.progress import (
+            BarColumn,
+            MofNCompleteColumn,
+            Progress,
+            TextColumn,
+            TimeElapsedColumn,
+        )
+
+        generations = self.study.generations
+        columns = [TextColumn("[bold]{task.description}"), BarColumn(), MofNCompleteColumn(),
+                   TextColumn("evaluations"), TimeElapsedColumn(),
+                   TextColumn("{task.fields[best]}")]
+        last_generation = -1
+        with Progress(*columns, disable=quiet, transient=False) as bar:
+            task = bar.add_task("nominal", total=self.total, best="")
+            shown = "nominal"
+            while optimizer.returncode is None:
+                self._restart_failed_sims()
+                progress = monitor.snapshot()
+                best = (f"best Σf² {progress.best_aggregate:.3g} ({progress.best_design})"
+                        if progress.best_aggregate is not None else "")
+                front = f", front {progress.pareto_size}" if progress.generation >= 0 else ""
+                if progress.generation >= 0:  # the generation being simulated, or the last
+                    shown = f"gen {min(progress.generation + 1, generations)}/{generations}"
+                bar.update(task, completed=progress.evaluations, description=shown,
+                           best=best + front)
+                if quiet and progress.generation > last_generation:
+                    last_generation = progress.generation
+                    print(f"rot optimize: generation {progress.generation} done, "
+                          f"{progress.evaluations}/{self.total} evaluations{front} "
+                          f"{best}".rstrip(), flush=True)
+                time.sleep(0.2)
+            bar.update(task, completed=monitor.snapshot().evaluations)
+        if optimizer.returncode != 0:
+            code = optimizer.returncode
+            raise GraphError(f"the optimizer exited with code {code} "
+                             f"({_last_error(optimizer.log_path)}); see {optimizer.log_path}",
+                             EXIT_USAGE if code == EXIT_USAGE else 1)
+
+    def _restart_failed_sims(self) -> None:
+        for name, process in list(self.sims.items()):
+            code = process.returncode
+            if code is None:
+                continue
+            if code == EXIT_USAGE or self.restarts.get(name, 0) >= MAX_RESTARTS:
+                raise GraphError(f"{name} exited with code {code} "
+                                 f"({_last_error(process.log_path)}); see {process.log_path}",
+                                 EXIT_USAGE if code == EXIT_USAGE else 1)
+            self.restarts[name] = self.restarts.get(name, 0) + 1
+            print(f"rot optimize: {name} exited with code {code}; restarting it",
+                  file=sys.stderr)
+            self.sims[name] = self.group.start(name, self.sim_commands[name])
+
+    def _stop_optimizer_first(self) -> None:
+        """Stop the optimizer before the rest, so that it writes its (partial) summary."""
+        self.group.stop([p for p in self.group.running() if p.name == "optimizer"])
 
 
-def _last_error(log: Path) -> str:
+def _last_error(log: Path | None) -> str:
+    """The last error line of a process log (or its last line)."""
+    if log is None:
+        return "no log"
     try:
         lines = log.read_text(encoding="utf-8", errors="replace").splitlines()
     except OSError:
@@ -257,13 +325,15 @@ def _last_error(log: Path) -> str:
 
 
 def _print_result(summary: Path) -> None:
+    """One line about a finished run from its summary."""
     import json
 
     try:
         data = json.loads(summary.read_text(encoding="utf-8"))
     except (OSError, ValueError):
         return
+    front = len(data.get("pareto", []))
     print(f"rot optimize: {data.get('evaluations')} evaluations in "
           f"{data.get('wall_time_s', 0.0):.1f} s, parallel efficiency "
-          f"{data.get('parallel_efficiency', 0.0):.2f}, {len(data.get('pareto', []))} designs "
+          f"{data.get('parallel_efficiency', 0.0):.2f}, {front} design{'s' * (front != 1)} "
           f"on the Pareto front")

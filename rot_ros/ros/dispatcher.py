@@ -12,6 +12,12 @@ tried again, on any worker, when
 after ``max_attempts`` failed attempts it ends with a ``timeout`` (or ``error``) result.
 Each job's result is counted once: the first result for a job wins, later ones (an attempt
 that was given up but finished after all) are ignored.
+
+Threading: rclpy's action client is not safe against a request sent from one thread while
+another processes its responses, so every call into the action clients (goal, result and
+cancel requests) happens in one mutually exclusive callback group, which also holds the
+action clients themselves. Futures' done callbacks only queue an event and wake that group
+through a guard condition.
 """
 
 from __future__ import annotations
@@ -26,7 +32,7 @@ from dataclasses import dataclass, field
 from action_msgs.msg import GoalStatus
 from rclpy.action import ActionClient
 from rclpy.action.client import ClientGoalHandle
-from rclpy.callback_groups import MutuallyExclusiveCallbackGroup, ReentrantCallbackGroup
+from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
 from rclpy.node import Node
 from rclpy.task import Future
 
@@ -39,8 +45,8 @@ from rot_ros.sim.result import EvaluationResult, Status
 
 JobKey = tuple[str, str]
 """``(design_id, scenario_id)``."""
-TICK_PERIOD = 0.02
-"""Seconds between two passes of dispatching and checking (also woken by events)."""
+TICK_PERIOD = 0.1
+"""Seconds between two checks of workers and timeouts (events wake the dispatch at once)."""
 REJECT_BACKOFF = 0.5
 """Seconds a worker that rejected a goal is left alone."""
 
@@ -81,6 +87,7 @@ class Worker:
         blocked_until: Left alone until then (monotonic) [s].
         wait_for_idle_after: A given-up job may still run on it: wait for a heartbeat that
             says idle, received after this instant (monotonic) [s].
+        gone: Declared gone (its jobs went elsewhere); a new heartbeat brings it back.
     """
 
     action_name: str
@@ -93,9 +100,10 @@ class Worker:
     free_since: float = 0.0
     blocked_until: float = 0.0
     wait_for_idle_after: float | None = None
+    gone: bool = False
 
 
-@dataclass
+@dataclass(eq=False)  # compared and hashed by identity: a set holds the running ones
 class _Attempt:
     job: Job
     worker: Worker
@@ -134,8 +142,8 @@ class DispatchStats:
 class Dispatcher:
     """Runs jobs on the workers of a node graph.
 
-    :meth:`submit` and :meth:`wait_all` are called from a thread of the caller (not an
-    executor thread); everything else happens in the node's executor.
+    :meth:`submit`, :meth:`record` and :meth:`wait_all` are called from a thread of the
+    caller (not an executor thread); everything else happens in the node's executor.
 
     Args:
         node: The node owning the subscriptions, timers and action clients.
@@ -157,12 +165,14 @@ class Dispatcher:
         self._pending: deque[JobKey] = deque()
         self._jobs: dict[JobKey, _JobState] = {}
         self._results: dict[JobKey, WorkerResult] = {}
+        self._running: set[_Attempt] = set()
+        self._events: deque[tuple[str, _Attempt, Future]] = deque()
         self._closed = False
-        self._client_group = ReentrantCallbackGroup()
-        self._tick_group = MutuallyExclusiveCallbackGroup()
+        self._group = MutuallyExclusiveCallbackGroup()
         node.create_subscription(WorkerStatus, names.WORKERS_TOPIC, self._on_status,
-                                 qos.latched(1000), callback_group=self._tick_group)
-        self._timer = node.create_timer(TICK_PERIOD, self._tick, callback_group=self._tick_group)
+                                 qos.latched(1000), callback_group=self._group)
+        self._timer = node.create_timer(TICK_PERIOD, self._tick, callback_group=self._group)
+        self._wake = node.create_guard_condition(self._tick, callback_group=self._group)
 
     # -- caller side -------------------------------------------------------------------------
     def submit(self, jobs: Iterable[Job]) -> None:
@@ -173,7 +183,7 @@ class Dispatcher:
                     continue
                 self._jobs[job.key] = _JobState(job)
                 self._pending.append(job.key)
-            self._condition.notify_all()
+        self._wake.trigger()
 
     def record(self, key: JobKey, result: WorkerResult) -> None:
         """Count a result settled without a worker (e.g. a design known to be infeasible)."""
@@ -233,10 +243,9 @@ class Dispatcher:
         with self._condition:
             self._closed = True
             self._timer.cancel()
-            for state in self._jobs.values():
-                for attempt in state.attempts:
-                    if attempt.goal is not None and not attempt.given_up:
-                        attempt.goal.cancel_goal_async()
+            for attempt in self._running:
+                if attempt.goal is not None:
+                    attempt.goal.cancel_goal_async()
             self._condition.notify_all()
 
     # -- executor side -----------------------------------------------------------------------
@@ -254,11 +263,14 @@ class Dispatcher:
                 worker = Worker(action_name=msg.action_name, node_name=msg.node_name,
                                 scenario=msg.scenario,
                                 client=ActionClient(self.node, Evaluate, msg.action_name,
-                                                    callback_group=self._client_group),
+                                                    callback_group=self._group),
                                 free_since=now)
                 self.workers[msg.action_name] = worker
                 self.node.get_logger().info(
                     f"worker {msg.node_name} serves scenario {msg.scenario}")
+            if worker.gone and msg.state != WorkerStatus.STATE_STOPPING:
+                worker.gone = False
+                self.node.get_logger().info(f"worker {msg.node_name} is back")
             worker.state = msg.state
             worker.heard = now
             self.stats.max_workers = max(self.stats.max_workers, sum(
@@ -266,43 +278,59 @@ class Dispatcher:
             if (worker.wait_for_idle_after is not None and msg.state == WorkerStatus.STATE_IDLE
                     and now > worker.wait_for_idle_after):
                 worker.wait_for_idle_after = None
-            self._condition.notify_all()
+            if msg.state == WorkerStatus.STATE_IDLE and not self._closed:
+                self._dispatch(now)
 
     def _tick(self) -> None:
+        """Handle queued events, retire dead workers and late jobs, dispatch (in the group)."""
         now = time.monotonic()
         with self._condition:
             if self._closed:
                 return
+            while self._events:
+                kind, attempt, future = self._events.popleft()
+                if kind == "goal":
+                    self._on_goal_response(attempt, future)
+                else:
+                    self._settle(attempt, future)
             self._check_workers(now)
             self._check_timeouts(now)
             self._dispatch(now)
 
+    def _queue(self, kind: str, attempt: _Attempt, future: Future) -> None:
+        """Done callback of a future (any thread): hand the event to the group."""
+        with self._condition:
+            self._events.append((kind, attempt, future))
+        self._wake.trigger()
+
     def _check_workers(self, now: float) -> None:
-        for worker in list(self.workers.values()):
-            if self._alive(worker, now):
+        # A gone worker keeps its action client: destroying one while the executor waits on
+        # it in another thread invalidates the wait set (rclpy), and the worker may return.
+        for worker in self.workers.values():
+            if worker.gone or self._alive(worker, now):
                 continue
-            if worker.job is not None:
-                state = self._jobs[worker.job]
-                for attempt in state.attempts:
-                    if attempt.worker is worker and not attempt.given_up:
-                        self._give_up(attempt, f"worker {worker.node_name} is gone")
-            del self.workers[worker.action_name]
-            worker.client.destroy()
+            worker.gone = True
+            for attempt in [a for a in self._running if a.worker is worker]:
+                self._give_up(attempt, f"worker {worker.node_name} is gone")
             self.node.get_logger().warning(f"worker {worker.node_name} is gone")
 
     def _check_timeouts(self, now: float) -> None:
-        for state in self._jobs.values():
-            for attempt in state.attempts:
-                if not attempt.given_up and now - attempt.started > attempt.job.timeout:
-                    if attempt.goal is not None:
-                        attempt.goal.cancel_goal_async()
-                    attempt.worker.wait_for_idle_after = now
-                    self._give_up(attempt, f"no result within {attempt.job.timeout:g} s on "
-                                           f"{attempt.worker.node_name}", status=Status.TIMEOUT)
+        for attempt in list(self._running):
+            if now - attempt.started > attempt.job.timeout:
+                if attempt.goal is not None:
+                    attempt.goal.cancel_goal_async()
+                attempt.worker.wait_for_idle_after = now
+                self._give_up(attempt, f"no result within {attempt.job.timeout:g} s on "
+                                       f"{attempt.worker.node_name}", status=Status.TIMEOUT)
+
+    def _finish(self, attempt: _Attempt) -> None:
+        """The attempt no longer counts as running (it ended or was given up)."""
+        attempt.given_up = True
+        self._running.discard(attempt)
 
     def _give_up(self, attempt: _Attempt, reason: str, status: Status = Status.ERROR) -> None:
         """Count a failed attempt: free its worker, retry the job or end it."""
-        attempt.given_up = True
+        self._finish(attempt)
         if attempt.worker.job == attempt.job.key:
             attempt.worker.job = None
             attempt.worker.free_since = time.monotonic()
@@ -349,52 +377,49 @@ class Dispatcher:
         job = state.job
         attempt = _Attempt(job=job, worker=worker, started=now)
         state.attempts.append(attempt)
+        self._running.add(attempt)
         worker.job = job.key
         self.stats.dispatched += 1
         goal = Evaluate.Goal(design=design_to_msg(job.design), scenario=job.scenario)
         future = worker.client.send_goal_async(goal)
-        future.add_done_callback(lambda f: self._on_goal_response(attempt, f))
+        future.add_done_callback(lambda f: self._queue("goal", attempt, f))
 
     def _on_goal_response(self, attempt: _Attempt, future: Future) -> None:
-        with self._condition:
-            goal = future.result() if future.exception() is None else None
-            if goal is None or not goal.accepted:
-                if not attempt.given_up:
-                    attempt.worker.blocked_until = time.monotonic() + REJECT_BACKOFF
-                    attempt.given_up = True
-                    attempt.worker.job = None
-                    # a rejection is not the design's fault: retry without counting it
-                    key = attempt.job.key
-                    if key not in self._results:
-                        self._pending.appendleft(key)
-                return
-            attempt.goal = goal
-            goal.get_result_async().add_done_callback(
-                lambda f: self._on_result(attempt, f))
-
-    def _on_result(self, attempt: _Attempt, future: Future) -> None:
-        with self._condition:
-            response = future.result() if future.exception() is None else None
-            status = response.status if response is not None else GoalStatus.STATUS_UNKNOWN
-            if status == GoalStatus.STATUS_SUCCEEDED:
-                try:
-                    result = result_from_msg(response.result.result)
-                except RotError as error:
-                    self._release(attempt)
-                    if not attempt.given_up:
-                        self._give_up(attempt, f"malformed result: {error}")
-                    return
-                self._release(attempt)
-                attempt.given_up = True
-                if attempt.job.key not in self._results:
-                    self._count(attempt.job.key, result)
-                return
-            self._release(attempt)
+        goal = future.result() if future.exception() is None else None
+        if goal is None or not goal.accepted:
             if not attempt.given_up:
-                message = response.result.result.message if response is not None else ""
-                self._give_up(attempt, f"goal ended with status {status} on "
-                                       f"{attempt.worker.node_name}" +
-                              (f": {message}" if message else ""))
+                attempt.worker.blocked_until = time.monotonic() + REJECT_BACKOFF
+                self._finish(attempt)
+                attempt.worker.job = None
+                # a rejection is not the design's fault: retry without counting it
+                key = attempt.job.key
+                if key not in self._results:
+                    self._pending.appendleft(key)
+            return
+        attempt.goal = goal
+        goal.get_result_async().add_done_callback(lambda f: self._queue("result", attempt, f))
+
+    def _settle(self, attempt: _Attempt, future: Future) -> None:
+        """Count the result of an attempt, or give the attempt up."""
+        response = future.result() if future.exception() is None else None
+        status = response.status if response is not None else GoalStatus.STATUS_UNKNOWN
+        self._release(attempt)
+        if status == GoalStatus.STATUS_SUCCEEDED:
+            try:
+                result = result_from_msg(response.result.result)
+            except RotError as error:
+                if not attempt.given_up:
+                    self._give_up(attempt, f"malformed result: {error}")
+                return
+            self._finish(attempt)
+            if attempt.job.key not in self._results:
+                self._count(attempt.job.key, result)
+            return
+        if not attempt.given_up:
+            message = response.result.result.message if response is not None else ""
+            self._give_up(attempt, f"goal ended with status {status} on "
+                                   f"{attempt.worker.node_name}" +
+                          (f": {message}" if message else ""))
 
     def _release(self, attempt: _Attempt) -> None:
         worker = attempt.worker

@@ -3,7 +3,8 @@
 The physics advances continuously at ``real_time_factor`` times the wall clock (as fast
 as it can when the machine cannot keep up). ``geometry_msgs/Twist`` messages on
 ``cmd_vel`` set the body's forward speed (``linear.x``) and yaw rate (``angular.z``),
-which become skid-steer wheel speeds; without a new command for ``cmd_vel_timeout``
+which become steering angles and wheel speeds (:func:`rot_ros.sim.live.wheel_commands`);
+without a new command for ``cmd_vel_timeout``
 seconds the rover brakes. ``reset`` (``std_srvs/Trigger``) puts the rover back at the
 start on fresh soil; a diverging simulation resets itself.
 """

@@ -29,7 +29,7 @@ from rot_ros.errors import RotError
 from rot_ros.ros import names, qos
 from rot_ros.ros.convert import DesignSpec, design_from_msg, result_to_msg
 from rot_ros.ros.telemetry import RoverTelemetry
-from rot_ros.rovers import Constraints, RoverModel, get_concept
+from rot_ros.rovers import Constraints, get_concept
 from rot_ros.scenario.model import Scenario, TerrainType
 from rot_ros.sim.evaluate import default_components, evaluate
 from rot_ros.sim.result import EvaluationResult, Status
@@ -161,11 +161,13 @@ class EvaluationServer:
 
     def _observer(self, goal_handle: ServerGoalHandle, design: DesignSpec
                   ) -> Callable[[Sample], None]:
-        """Feedback and telemetry of one goal, started lazily at its first sample."""
+        """Feedback and telemetry of one goal; telemetry only when someone listens."""
         duration = self.scenario.duration
         last_feedback = [0.0]
-        model: list[RoverModel | None] = [None]
         telemetry = self.telemetry
+        if telemetry is not None and not telemetry.watched():
+            telemetry = None  # nobody listens: the run costs what it costs in process
+        started = [False]
 
         def observe(sample: Sample) -> None:
             now = time.monotonic()
@@ -175,20 +177,20 @@ class EvaluationServer:
                     sim_time=sample.time, progress=min(sample.time / duration, 1.0)))
             if telemetry is None:
                 return
-            if model[0] is None:
-                model[0] = self._begin_telemetry(telemetry, design)
+            if not started[0]:
+                started[0] = True
+                self._begin_telemetry(telemetry, design)
             telemetry.observe(sample)
 
         return observe
 
-    def _begin_telemetry(self, telemetry: RoverTelemetry, design: DesignSpec) -> RoverModel:
+    def _begin_telemetry(self, telemetry: RoverTelemetry, design: DesignSpec) -> None:
         model = get_concept(design.concept).build(design.parameters)
         relief = None
         if telemetry.wants_terrain():
             relief = build_relief(self.scenario, model, default_components())
         telemetry.begin(model, relief, soft=self.scenario.terrain is TerrainType.DEFORMABLE,
                         origin_time=self.node.get_clock().now().nanoseconds * 1e-9)
-        return model
 
     # -- shutdown ----------------------------------------------------------------------------
     def close(self, timeout: float = 5.0) -> None:

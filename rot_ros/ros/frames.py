@@ -11,6 +11,7 @@ Quaternions are (x, y, z, w), as in PyBullet and ROS messages.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -23,8 +24,8 @@ MOVING_JOINT_TYPES = ("revolute", "continuous", "prismatic")
 
 def quaternion_multiply(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """The rotation ``a`` followed in its own frame by ``b`` (Hamilton product a * b)."""
-    ax, ay, az, aw = a
-    bx, by, bz, bw = b
+    ax, ay, az, aw = float(a[0]), float(a[1]), float(a[2]), float(a[3])
+    bx, by, bz, bw = float(b[0]), float(b[1]), float(b[2]), float(b[3])
     return np.array([
         aw * bx + ax * bw + ay * bz - az * by,
         aw * by - ax * bz + ay * bw + az * bx,
@@ -40,15 +41,21 @@ def quaternion_conjugate(q: np.ndarray) -> np.ndarray:
 
 def rotate_vector(q: np.ndarray, v: np.ndarray) -> np.ndarray:
     """Rotate the vector ``v`` (3,) by the unit quaternion ``q``."""
-    u = q[:3]
-    t = 2.0 * np.cross(u, v)
-    return v + q[3] * t + np.cross(u, t)
+    # plain arithmetic: numpy's per-call overhead dominates for one 3-vector
+    x, y, z, w = float(q[0]), float(q[1]), float(q[2]), float(q[3])
+    vx, vy, vz = float(v[0]), float(v[1]), float(v[2])
+    tx, ty, tz = 2.0 * (y * vz - z * vy), 2.0 * (z * vx - x * vz), 2.0 * (x * vy - y * vx)
+    return np.array([vx + w * tx + y * tz - z * ty,
+                     vy + w * ty + z * tx - x * tz,
+                     vz + w * tz + x * ty - y * tx])
 
 
 def quaternion_from_axis_angle(axis: np.ndarray, angle: float) -> np.ndarray:
     """Rotation of ``angle`` [rad] about the unit vector ``axis``."""
-    half = 0.5 * angle
-    return np.append(np.asarray(axis, dtype=float) * np.sin(half), np.cos(half))
+    half = 0.5 * float(angle)
+    sine = math.sin(half)
+    return np.array([float(axis[0]) * sine, float(axis[1]) * sine, float(axis[2]) * sine,
+                     math.cos(half)])
 
 
 def quaternion_from_rpy(rpy: tuple[float, float, float]) -> np.ndarray:

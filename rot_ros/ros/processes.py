@@ -24,8 +24,10 @@ import yaml
 
 DOMAIN_ID_ENV = "ROS_DOMAIN_ID"
 DISCOVERY_RANGE_ENV = "ROS_AUTOMATIC_DISCOVERY_RANGE"
-MAX_DOMAIN_ID = 101
-"""Highest domain id whose DDS ports are safe on Linux with any participant count."""
+MAX_DOMAIN_ID = 232
+"""Highest ROS domain id (DDS port arithmetic)."""
+SAFE_DOMAIN_IDS = range(1, 102)
+"""Domain ids whose DDS ports stay below Linux's ephemeral port range."""
 
 
 def graph_environment(domain_id: int, *, network: bool = False,
@@ -56,7 +58,8 @@ def graph_environment(domain_id: int, *, network: bool = False,
 
 def default_domain_id(pid: int | None = None) -> int:
     """A domain id derived from a process id (1 .. 101), so parallel runs rarely share one."""
-    return 1 + (os.getpid() if pid is None else pid) % MAX_DOMAIN_ID
+    ids = SAFE_DOMAIN_IDS
+    return ids[(os.getpid() if pid is None else pid) % len(ids)]
 
 
 def parameter_value(value: object) -> str:
@@ -76,7 +79,10 @@ def parameter_value(value: object) -> str:
     if isinstance(value, float):
         if not math.isfinite(value):
             raise ValueError(f"parameter values must be finite, got {value}")
-        return repr(value)
+        text = repr(value)
+        mantissa, e, exponent = text.partition("e")
+        # YAML 1.1 floats need a dot in the mantissa: 1e-09 would read as a string
+        return f"{mantissa}.0e{exponent}" if e and "." not in mantissa else text
     if isinstance(value, str):
         # quote strings that YAML would read as another type ("1", "true", "") or mangle
         plain = value != "" and yaml.safe_load(value) == value and "," not in value \

@@ -86,6 +86,8 @@ def run_node(make_node: Callable[[], GraphNode], name: str,
     """
     rclpy.init(args=list(sys.argv if argv is None else argv),
                signal_handler_options=SignalHandlerOptions.NO)
+    # a process started in the background may inherit SIGINT ignored: take it back
+    signal.signal(signal.SIGINT, signal.default_int_handler)
     signal.signal(signal.SIGTERM, _terminate_as_interrupt)
     node = None
     code = EXIT_OK

@@ -26,10 +26,13 @@ messages of a run are spaced by simulated time whatever the speed of the simulat
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from geometry_msgs.msg import TransformStamped, WrenchStamped
 from nav_msgs.msg import Odometry
 from rclpy.node import Node
+from rclpy.publisher import Publisher
 from sensor_msgs.msg import Imu, JointState
 from std_msgs.msg import String
 from tf2_msgs.msg import TFMessage
@@ -47,6 +50,8 @@ from rot_ros.terramechanics import SoilGrid
 WORLD_FRAME = "odom"
 MAX_TRACK_POINTS = 5000
 """Rut points kept per wheel (a long drive forgets its oldest ruts)."""
+TRACK_SPACING = 0.02
+"""Distance [m] a wheel moves between two points of its rut line."""
 RUTS_PERIOD = 1.0
 """Simulated time [s] between two rut markers at least (they grow with the run)."""
 
@@ -62,6 +67,10 @@ def _transform_msg(transform: Transform, stamp) -> TransformStamped:
     (msg.transform.rotation.x, msg.transform.rotation.y, msg.transform.rotation.z,
      msg.transform.rotation.w) = (float(q[0]), float(q[1]), float(q[2]), float(q[3]))
     return msg
+
+
+def _listened(publisher: Publisher) -> bool:
+    return publisher.get_subscription_count() > 0
 
 
 def _set_vector(target, values: np.ndarray) -> None:
@@ -92,7 +101,7 @@ class RoverTelemetry:
             raise ValueError(f"telemetry rate must be >= 0 Hz, got {rate_hz}")
         self.node = node
         self.namespace = namespace.rstrip("/")
-        self.period = 1.0 / rate_hz if rate_hz > 0.0 else float("inf")
+        self.period = 1.0 / rate_hz if rate_hz > 0.0 else math.inf
         topic = self._topic
         self._description = node.create_publisher(String, topic("robot_description"),
                                                   qos.latched())
@@ -103,19 +112,26 @@ class RoverTelemetry:
         self._imu = node.create_publisher(Imu, topic("imu"), qos.telemetry())
         self._tf = node.create_publisher(TFMessage, topic("tf"), qos.telemetry(100))
         self._ruts = node.create_publisher(MarkerArray, topic("ruts"), qos.telemetry(2))
-        self._wheel_publishers: dict[str, object] = {}
+        self._wheel_publishers: dict[str, Publisher] = {}
         self._frames: FrameTree | None = None
         self._wheels: list[str] = []
         self._widths: list[float] = []
         self._origin = 0.0
-        self._last_published = -float("inf")
-        self._last_ruts = -float("inf")
+        self._next_due = 0.0
+        self._last_ruts = -math.inf
         self._previous: Sample | None = None
         self._acceleration = np.zeros(3)
         self._tracks: list[list[np.ndarray]] = []
 
     def _topic(self, name: str) -> str:
         return f"{self.namespace}/{name}"
+
+    def watched(self) -> bool:
+        """Whether anyone listens to any telemetry topic (else a run can skip telemetry)."""
+        publishers = [self._description, self._tf_static, self._terrain, self._odom,
+                      self._joints, self._imu, self._tf, self._ruts,
+                      *self._wheel_publishers.values()]
+        return any(_listened(p) for p in publishers)
 
     def wants_terrain(self) -> bool:
         """Whether anyone listens to the terrain (building its mesh takes a while)."""
@@ -135,8 +151,8 @@ class RoverTelemetry:
         self._wheels = [w.name for w in model.wheels]
         self._widths = [w.width for w in model.wheels]
         self._origin = origin_time
-        self._last_published = -float("inf")
-        self._last_ruts = -float("inf")
+        self._next_due = 0.0
+        self._last_ruts = -math.inf
         self._previous = None
         self._acceleration = np.zeros(3)
         self._tracks = [[] for _ in self._wheels]
@@ -176,12 +192,15 @@ class RoverTelemetry:
         if grid is None:
             for track, point, sinkage in zip(self._tracks, sample.contact_points,
                                              sample.sinkage, strict=True):
-                if sinkage > 0.0:
+                if sinkage > 0.0 and (not track or np.linalg.norm(point - track[-1])
+                                      >= TRACK_SPACING):
                     track.append(point)
                     del track[:-MAX_TRACK_POINTS]
-        if sample.time - self._last_published < self.period - 1e-9:
+        if self.period == math.inf or sample.time < self._next_due - 1e-9:
             return False
-        self._last_published = sample.time
+        # the first sample at or after each multiple of the period: the rate is exact on
+        # average whatever the sample interval
+        self._next_due = (math.floor(sample.time / self.period + 1e-9) + 1) * self.period
         self.publish(sample, grid, relief)
         return True
 
@@ -194,45 +213,58 @@ class RoverTelemetry:
         position, orientation = frames.root_pose(sample.base_position, sample.base_orientation)
         to_body = quaternion_conjugate(orientation)
 
-        odom = Odometry(child_frame_id=frames.root)
-        odom.header.stamp = stamp
-        odom.header.frame_id = WORLD_FRAME
-        _set_vector(odom.pose.pose.position, position)
-        _set_quaternion(odom.pose.pose.orientation, orientation)
-        _set_vector(odom.twist.twist.linear, rotate_vector(to_body, sample.base_linear_velocity))
-        _set_vector(odom.twist.twist.angular,
-                    rotate_vector(to_body, sample.base_angular_velocity))
-        self._odom.publish(odom)
+        # a message nobody listens to is not built: telemetry costs nothing unwatched
+        if _listened(self._odom):
+            odom = Odometry(child_frame_id=frames.root)
+            odom.header.stamp = stamp
+            odom.header.frame_id = WORLD_FRAME
+            _set_vector(odom.pose.pose.position, position)
+            _set_quaternion(odom.pose.pose.orientation, orientation)
+            _set_vector(odom.twist.twist.linear,
+                        rotate_vector(to_body, sample.base_linear_velocity))
+            _set_vector(odom.twist.twist.angular,
+                        rotate_vector(to_body, sample.base_angular_velocity))
+            self._odom.publish(odom)
 
-        imu = Imu()
-        imu.header.stamp = stamp
-        imu.header.frame_id = frames.root
-        _set_quaternion(imu.orientation, orientation)
-        _set_vector(imu.angular_velocity, rotate_vector(to_body, sample.base_angular_velocity))
-        # an accelerometer measures acceleration minus gravity (at rest: 1 g upwards)
-        _set_vector(imu.linear_acceleration,
-                    rotate_vector(to_body, self._acceleration - sample.gravity))
-        self._imu.publish(imu)
+        if _listened(self._imu):
+            imu = Imu()
+            imu.header.stamp = stamp
+            imu.header.frame_id = frames.root
+            _set_quaternion(imu.orientation, orientation)
+            _set_vector(imu.angular_velocity,
+                        rotate_vector(to_body, sample.base_angular_velocity))
+            # an accelerometer measures acceleration minus gravity (at rest: 1 g upwards)
+            _set_vector(imu.linear_acceleration,
+                        rotate_vector(to_body, self._acceleration - sample.gravity))
+            self._imu.publish(imu)
 
-        joints = JointState(name=frames.moving_joint_names,
-                            position=frames.moving_positions(sample.joint_positions).tolist())
-        joints.header.stamp = stamp
-        self._joints.publish(joints)
+        if _listened(self._joints):
+            joints = JointState(name=frames.moving_joint_names,
+                                position=frames.moving_positions(
+                                    sample.joint_positions).tolist())
+            joints.header.stamp = stamp
+            self._joints.publish(joints)
 
         for name, force in zip(self._wheels, sample.wheel_forces, strict=True):
-            wrench = WrenchStamped()
-            wrench.header.stamp = stamp
-            wrench.header.frame_id = WORLD_FRAME
-            _set_vector(wrench.wrench.force, force)
-            self._wheel_publishers[name].publish(wrench)
+            publisher = self._wheel_publishers[name]
+            if _listened(publisher):
+                wrench = WrenchStamped()
+                wrench.header.stamp = stamp
+                wrench.header.frame_id = WORLD_FRAME
+                _set_vector(wrench.wrench.force, force)
+                publisher.publish(wrench)
 
-        base = Transform(WORLD_FRAME, frames.root, position, orientation)
-        transforms = [base, *frames.joint_transforms(sample.joint_positions, moving=True)]
-        self._tf.publish(TFMessage(transforms=[_transform_msg(t, stamp) for t in transforms]))
+        if _listened(self._tf):
+            base = Transform(WORLD_FRAME, frames.root, position, orientation)
+            transforms = [base, *frames.joint_transforms(sample.joint_positions, moving=True)]
+            self._tf.publish(TFMessage(transforms=[_transform_msg(t, stamp)
+                                                   for t in transforms]))
 
         if sample.time - self._last_ruts < max(self.period, RUTS_PERIOD) - 1e-9:
             return
         self._last_ruts = sample.time
+        if not _listened(self._ruts):
+            return
         if grid is not None and relief is not None:
             self._ruts.publish(MarkerArray(markers=[
                 rut_grid_marker(grid, relief, WORLD_FRAME, stamp)]))

@@ -13,7 +13,7 @@ from functools import lru_cache
 
 import numpy as np
 
-from rot_ros.errors import RotError, SimulationDiverged
+from rot_ros.errors import RotError, SimulationDivergedError
 from rot_ros.objectives.compute import compute_objectives
 from rot_ros.rovers import Constraints, RoverConcept, check_constraints, get_concept
 from rot_ros.scenario.loader import load_scenario
@@ -82,7 +82,7 @@ def evaluate(concept: str | RoverConcept, parameters: Mapping[str, float],
     try:
         trace = simulate(scene, model, components or default_components(), observer=observer,
                          should_stop=should_stop, gui=gui)
-    except SimulationDiverged as error:
+    except SimulationDivergedError as error:
         return finish(Status.DIVERGED, str(error))
     except BoggedDownError as error:
         return finish(Status.INFEASIBLE, str(error))

@@ -16,7 +16,7 @@ from collections.abc import Callable
 import numpy as np
 
 from rot_ros.bullet import pybullet
-from rot_ros.errors import SimulationDiverged
+from rot_ros.errors import SimulationDivergedError
 from rot_ros.rovers import RoverModel
 from rot_ros.scenario.model import Scenario, ScenarioKind, TerrainType, TiltSpec
 from rot_ros.sim.kinematics import normalize_rows, rotate
@@ -74,7 +74,7 @@ class Recorder:
             The sample.
 
         Raises:
-            SimulationDiverged: Non-finite or exploding states.
+            SimulationDivergedError: Non-finite or exploding states.
         """
         p = self.world.client
         handles = self.world.rover
@@ -140,16 +140,16 @@ class Recorder:
                                  sample.base_linear_velocity, sample.base_angular_velocity,
                                  sample.joint_positions, sample.drive_torques))
         if not np.all(np.isfinite(values)):
-            raise SimulationDiverged(f"non-finite state at t = {sample.time:.2f} s")
+            raise SimulationDivergedError(f"non-finite state at t = {sample.time:.2f} s")
         speed = float(np.linalg.norm(sample.base_linear_velocity))
         spin = float(np.linalg.norm(sample.base_angular_velocity))
         if speed > MAX_SPEED or spin > MAX_SPIN:
-            raise SimulationDiverged(
+            raise SimulationDivergedError(
                 f"exploding state at t = {sample.time:.2f} s: body speed {speed:.3g} m/s, "
                 f"spin {spin:.3g} rad/s")
         ground = float(self.world.relief.height_at(*sample.base_position[:2])[()])
         if sample.base_position[2] < ground - MAX_DEPTH_BELOW_GROUND:
-            raise SimulationDiverged(
+            raise SimulationDivergedError(
                 f"the body fell through the ground at t = {sample.time:.2f} s")
 
 
@@ -170,7 +170,7 @@ def simulate(scenario: Scenario, model: RoverModel, components: ComponentsDB, *,
         The trace of the command phase.
 
     Raises:
-        SimulationDiverged: The simulation exploded.
+        SimulationDivergedError: The simulation exploded.
         BoggedDownError: A wheel sank deeper than its radius.
         RunCancelledError: ``should_stop`` returned True.
     """

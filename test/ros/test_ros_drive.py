@@ -1,0 +1,127 @@
+"""Drive mode: cmd_vel from another process moves the simulated rover's odometry."""
+
+from __future__ import annotations
+
+import math
+import sys
+import time
+
+import numpy as np
+import pytest
+from nav_msgs.msg import Odometry
+from ros_helpers import log_text
+from std_srvs.srv import Trigger
+
+from rot_ros.ros import names, qos
+from rot_ros.ros.convert import time_seconds
+from rot_ros.ros.processes import node_command
+
+SCENARIO = "F"  # a flat rigid plane (gravity stays vertical in drive mode)
+REAL_TIME_FACTOR = 2.0
+NAMESPACE = names.sim_namespace(SCENARIO, 0)
+
+TELEOP = """
+import sys, time, rclpy
+from geometry_msgs.msg import Twist
+rclpy.init()
+node = rclpy.create_node("teleop")
+publisher = node.create_publisher(Twist, sys.argv[1], 10)
+linear, angular, duration = (float(v) for v in sys.argv[2:5])
+while publisher.get_subscription_count() == 0:
+    time.sleep(0.05)
+end = time.monotonic() + duration
+while time.monotonic() < end:
+    msg = Twist()
+    msg.linear.x, msg.angular.z = linear, angular
+    publisher.publish(msg)
+    time.sleep(0.05)
+node.destroy_node()
+rclpy.shutdown()
+"""
+
+
+def yaw(msg: Odometry) -> float:
+    q = msg.pose.pose.orientation
+    return math.atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z))
+
+
+@pytest.fixture(scope="module")
+def driven(processes, ros):
+    """A drive-mode sim node and the odometry it publishes."""
+    process = processes.start("drive_F", node_command("rot_ros.sim_node", {
+        "scenario": SCENARIO, "mode": "drive", "real_time_factor": REAL_TIME_FACTOR,
+        "telemetry_rate_hz": 20.0, "cmd_vel_timeout_s": 0.5}))
+    odometry: list[tuple[float, Odometry]] = []
+    subscription = ros.node.create_subscription(
+        Odometry, f"{NAMESPACE}/odom", lambda m: odometry.append((time.monotonic(), m)),
+        qos.telemetry(200))
+    ros.wait_for(lambda: len(odometry) > 20 or process.returncode is not None, 60.0,
+                 "odometry from the drive-mode node")
+    assert process.returncode is None, log_text(process.log_path)
+    yield process, odometry
+    ros.node.destroy_subscription(subscription)
+
+
+def teleop(processes, linear: float, angular: float, duration: float):
+    """Drive from another process; wait until it is done."""
+    name = f"teleop_{len(processes.processes)}"
+    sender = processes.start(name, [sys.executable, "-c", TELEOP, f"{NAMESPACE}/cmd_vel",
+                                    str(linear), str(angular), str(duration)])
+    assert sender.popen.wait(timeout=duration + 30.0) == 0, log_text(sender.log_path)
+
+
+def test_runs_at_the_real_time_factor(ros, driven) -> None:
+    process, odometry = driven
+    start = len(odometry)
+    ros.wait_for(lambda: len(odometry) >= start + 40 or process.returncode is not None, 30.0,
+                 "40 more odometry messages")
+    assert process.returncode is None, log_text(process.log_path)
+    (wall0, first), (wall1, last) = odometry[start], odometry[-1]
+    factor = (time_seconds(last.header.stamp) - time_seconds(first.header.stamp)) / (
+        wall1 - wall0)
+    assert factor == pytest.approx(REAL_TIME_FACTOR, rel=0.25)
+
+
+def test_standing_still_without_commands(driven) -> None:
+    _, odometry = driven
+    speeds = [abs(m.twist.twist.linear.x) for _, m in odometry[-10:]]
+    assert max(speeds) < 0.02
+
+
+def test_forward_command_moves_the_odometry_forward(processes, driven) -> None:
+    _, odometry = driven
+    start = odometry[-1][1].pose.pose.position
+    teleop(processes, 0.2, 0.0, 2.0)
+    end = odometry[-1][1].pose.pose.position
+    # 2 s of commands at twice real time is 4 s of driving at 0.2 m/s: 0.8 m ideally
+    assert 0.4 < end.x - start.x < 0.9
+    assert abs(end.y - start.y) < 0.1
+
+
+def test_brakes_when_commands_stop(driven) -> None:
+    _, odometry = driven
+    time.sleep(1.5)
+    assert abs(odometry[-1][1].twist.twist.linear.x) < 0.03
+
+
+def test_positive_yaw_rate_turns_left(processes, driven) -> None:
+    _, odometry = driven
+    before = yaw(odometry[-1][1])
+    teleop(processes, 0.0, 0.4, 2.0)
+    turned = (yaw(odometry[-1][1]) - before + math.pi) % (2.0 * math.pi) - math.pi
+    assert turned > 0.1
+
+
+def test_reset_puts_the_rover_back(ros, driven) -> None:
+    _, odometry = driven
+    client = ros.node.create_client(Trigger, f"{NAMESPACE}/reset")
+    try:
+        assert client.wait_for_service(timeout_sec=10.0)
+        response = ros.wait_future(client.call_async(Trigger.Request()), 10.0, "reset")
+        assert response.success
+        count = len(odometry)
+        ros.wait_for(lambda: len(odometry) > count + 5, 10.0, "odometry after the reset")
+        position = odometry[-1][1].pose.pose.position
+        assert np.hypot(position.x, position.y) < 0.05
+    finally:
+        ros.node.destroy_client(client)

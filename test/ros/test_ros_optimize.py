@@ -1,0 +1,193 @@
+"""``rot optimize`` and the optimizer node: whole studies through real node graphs."""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from functools import partial
+from pathlib import Path
+
+import pytest
+from ros_helpers import log_text, write_study
+
+from rot_interfaces.msg import WorkerStatus
+from rot_ros.optimize import load_study, run_study
+from rot_ros.ros import names, qos
+from rot_ros.ros.processes import node_command
+from rot_ros.rovers import Constraints
+from rot_ros.sim.evaluate import evaluate
+
+ROT = [sys.executable, "-m", "rot_ros.cli", "optimize"]
+ALL_SCENARIOS = ["A", "B", "C", "D", "E", "F", "G"]
+
+
+def rot_optimize(args: list[str], env: dict[str, str], timeout: float = 600.0
+                 ) -> subprocess.CompletedProcess:
+    return subprocess.run(ROT + args, env=env, capture_output=True, text=True, timeout=timeout)
+
+
+def processes_mentioning(text: str) -> list[int]:
+    """Pids of live processes whose command line contains ``text``."""
+    pids = []
+    for entry in Path("/proc").iterdir():
+        if entry.name.isdigit() and entry.name != str(os.getpid()):
+            try:
+                if text in (entry / "cmdline").read_bytes().replace(b"\0", b" ").decode():
+                    pids.append(int(entry.name))
+            except OSError:
+                continue
+    return pids
+
+
+def front(summary: dict) -> list[tuple]:
+    """The Pareto front as comparable values."""
+    return [(d["design_id"], sorted(d["parameters"].items()), sorted(d["objectives"].items()))
+            for d in summary["pareto"]]
+
+
+@pytest.mark.parametrize("args, fragment", [
+    (["--rover", "tricycle"], "unknown rover 'tricycle'"),
+    (["/no/such/study.yaml"], "does not exist"),
+    (["--workers", "0"], "--workers must be >= 1"),
+    (["--population", "1"], "--population must be >= 2"),
+    (["--generations", "0"], "--generations must be >= 1"),
+    (["--domain-id", "300"], "--domain-id must be in 0..232"),
+    (["scenarios/studies/demo.yaml", "--rover", "exomars"], "not both"),
+])
+def test_bad_input_is_one_line_and_exit_2(args, fragment, graph_env) -> None:
+    result = rot_optimize(args, graph_env, timeout=60.0)
+    assert result.returncode == 2
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("rot optimize: error: ")
+    assert fragment in lines[0]
+
+
+def test_a_study_over_all_seven_scenarios(tmp_path, graph_env, domain_id) -> None:
+    study = write_study(tmp_path / "seven.yaml", ALL_SCENARIOS, population=4, generations=2)
+    out = tmp_path / "out"
+    result = rot_optimize([str(study), "--out", str(out), "--domain-id", str(domain_id),
+                           "--quiet"], graph_env)
+    assert result.returncode == 0, result.stderr + log_text(out / "logs" / "optimizer.log")
+    assert not processes_mentioning(str(out)), "a process of the graph is still running"
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["done"] and not summary["interrupted"]
+    assert summary["evaluations"] == (1 + 4 * 2) * 7
+    assert summary["workers"] == 7
+    assert summary["wall_time_s"] > 0.0 and summary["parallel_efficiency"] > 0.0
+    assert summary["dispatched"] >= 7  # infeasible designs are settled without a worker
+    assert (out / "checkpoint.json").is_file()
+    ids = {f"{s}.{name}" for s, names in (("A", 3), ("B", 2), ("C", 2), ("D", 2), ("E", 2),
+                                          ("F", 1), ("G", 2)) for name in range(names)}
+    assert len(summary["nominal"]["objectives"]) == len(ids)
+    assert summary["pareto"] and all(set(d["parameters"]) >= {"wheel_radius", "vehicle_track"}
+                                     for d in summary["pareto"])
+    assert set(summary["best"]) == set(summary["nominal"]["objectives"])
+    # the graph's nominal is the in-process nominal, scenario by scenario
+    for scenario in ("D", "F"):
+        local = evaluate("exomars", {}, scenario)
+        for name, value in local.objectives.items():
+            assert summary["nominal"]["objectives"][f"{scenario}.{name}"] == pytest.approx(
+                value, rel=1e-9)
+    for name in ["optimizer", *(f"sim_{s}_w0" for s in ALL_SCENARIOS)]:
+        assert (out / "logs" / f"{name}.log").is_file()
+
+
+@pytest.fixture(scope="module")
+def small_study(tmp_path_factory) -> Path:
+    folder = tmp_path_factory.mktemp("study")
+    return write_study(folder / "small.yaml", ["C", "D", "F"], population=4, generations=2,
+                       seed=5)
+
+
+def test_same_pareto_with_one_and_two_workers_and_in_process(small_study, tmp_path, graph_env,
+                                                             domain_id) -> None:
+    summaries = {}
+    for workers in (1, 2):
+        out = tmp_path / f"w{workers}"
+        result = rot_optimize([str(small_study), "--workers", str(workers), "--out", str(out),
+                               "--domain-id", str(domain_id), "--quiet"], graph_env)
+        assert result.returncode == 0, result.stderr + log_text(out / "logs" / "optimizer.log")
+        summaries[workers] = json.loads((out / "summary.json").read_text())
+    assert summaries[2]["workers"] == 6
+    assert front(summaries[1]) == front(summaries[2])
+    study = load_study(small_study)
+    local = run_study(study, partial(evaluate, constraints=Constraints.from_mapping(
+        study.constraints)))
+    assert front(summaries[1]) == front(local)
+
+
+def test_a_dead_worker_s_job_is_dispatched_again(tmp_path, processes, ros) -> None:
+    """Two workers of C; one is killed while it simulates; the run still completes."""
+    study = write_study(tmp_path / "c_only.yaml", ["C"], population=12, generations=1, seed=2)
+    out = tmp_path / "out"
+    heartbeats: list[WorkerStatus] = []
+    subscription = ros.node.create_subscription(WorkerStatus, names.WORKERS_TOPIC,
+                                                heartbeats.append, qos.latched(100))
+    started = len(processes.processes)
+    try:
+        workers = [processes.start(f"sim_C_w{k}", node_command("rot_ros.sim_node", {
+            "scenario": "C", "worker": k, "heartbeat_period_s": 0.5})) for k in (0, 1)]
+        optimizer = processes.start("optimizer", node_command("rot_ros.optimizer_node", {
+            "study": str(study), "out": str(out), "heartbeat_timeout_s": 2.0}))
+        def latest_state(worker: int) -> str:
+            states = [h.state for h in heartbeats if h.worker == worker and h.scenario == "C"]
+            return states[-1] if states else ""
+
+        # kill worker 0 in the middle of a simulation after the nominal's
+        ros.wait_for(lambda: (out / "checkpoint.json").is_file()
+                     and latest_state(0) == WorkerStatus.STATE_BUSY, 120.0,
+                     "worker 0 busy with generation 1")
+        workers[0].popen.send_signal(signal.SIGKILL)
+        assert optimizer.popen.wait(timeout=180.0) == 0, log_text(optimizer.log_path)
+    finally:
+        ros.node.destroy_subscription(subscription)
+        processes.stop(processes.processes[started:])  # the next test gets a clean domain
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["done"] and summary["evaluations"] == 13
+    assert summary["retried"] >= 1
+    assert "is gone" in log_text(optimizer.log_path)
+
+
+def test_ctrl_c_stops_every_process_and_leaves_a_summary(small_study, tmp_path, graph_env,
+                                                         domain_id) -> None:
+    out = tmp_path / "out"
+    command = [*ROT, str(small_study), "--out", str(out), "--domain-id", str(domain_id),
+               "--generations", "20", "--quiet"]
+    rot = subprocess.Popen(command, env=graph_env, stdout=subprocess.PIPE,
+                           stderr=subprocess.PIPE, text=True)
+    try:
+        deadline = time.monotonic() + 120.0
+        while not (out / "checkpoint.json").is_file() and time.monotonic() < deadline:
+            time.sleep(0.05)
+        rot.send_signal(signal.SIGINT)
+        _, stderr = rot.communicate(timeout=60.0)
+    finally:
+        rot.kill()
+    assert rot.returncode == 130, stderr
+    assert "interrupted" in stderr
+    assert not processes_mentioning(str(out))
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["interrupted"] and not summary["done"]
+    assert summary["evaluations"] >= 3
+
+
+def test_resume_continues_a_checkpoint_without_re_evaluating(tmp_path, graph_env,
+                                                             domain_id) -> None:
+    study = write_study(tmp_path / "resume.yaml", ["D"], population=4, generations=2, seed=9)
+    common = [str(study), "--domain-id", str(domain_id), "--quiet"]
+    straight, resumed = tmp_path / "straight", tmp_path / "resumed"
+    assert rot_optimize([*common, "--out", str(straight)], graph_env).returncode == 0
+    assert rot_optimize([*common, "--out", str(resumed), "--generations", "1"],
+                        graph_env).returncode == 0
+    first = json.loads((resumed / "summary.json").read_text())
+    result = rot_optimize([*common, "--out", str(resumed), "--resume"], graph_env)
+    assert result.returncode == 0, result.stderr
+    second = json.loads((resumed / "summary.json").read_text())
+    assert second["done"] and second["evaluations"] == 9
+    # only the new generation was simulated, and the run is the uninterrupted one
+    assert second["dispatched"] <= second["evaluations"] - first["evaluations"]
+    assert front(second) == front(json.loads((straight / "summary.json").read_text()))

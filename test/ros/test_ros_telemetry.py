@@ -1,0 +1,208 @@
+"""Telemetry of a real simulation as standard messages, received by a subscriber."""
+
+from __future__ import annotations
+
+import threading
+
+import numpy as np
+import pytest
+from geometry_msgs.msg import WrenchStamped
+from nav_msgs.msg import Odometry
+from sensor_msgs.msg import Imu, JointState
+from std_msgs.msg import String
+from tf2_msgs.msg import TFMessage
+from visualization_msgs.msg import Marker, MarkerArray
+
+from rot_ros.ros import qos
+from rot_ros.ros.convert import time_seconds
+from rot_ros.ros.frames import FrameTree, quaternion_multiply, rotate_vector
+from rot_ros.ros.markers import coarsened, rut_grid_marker, terrain_marker
+from rot_ros.ros.telemetry import RoverTelemetry
+from rot_ros.rovers import get_concept
+from rot_ros.scenario.loader import load_scenario
+from rot_ros.sim.evaluate import default_components, evaluate
+from rot_ros.sim.world import build_relief
+from rot_ros.terrain import Relief
+from rot_ros.terramechanics import SoilGrid
+
+NAMESPACE = "/rot/test/telemetry"
+RATE = 5.0
+
+
+@pytest.fixture(scope="module")
+def run(ros):
+    """Evaluate the nominal rover in scenario D with telemetry; collect what arrives."""
+    node = ros.node
+    model = get_concept("exomars").build({})
+    scenario = load_scenario("D")
+    received: dict[str, list] = {"odom": [], "imu": [], "joints": [], "tf": [],
+                                 "wheel": [], "terrain": []}
+    lock = threading.Lock()
+
+    def keep(name):
+        def callback(msg):
+            with lock:
+                received[name].append(msg)
+        return callback
+
+    subscriptions = [
+        node.create_subscription(Odometry, f"{NAMESPACE}/odom", keep("odom"), qos.telemetry(100)),
+        node.create_subscription(Imu, f"{NAMESPACE}/imu", keep("imu"), qos.telemetry(100)),
+        node.create_subscription(JointState, f"{NAMESPACE}/joint_states", keep("joints"),
+                                 qos.telemetry(100)),
+        node.create_subscription(TFMessage, f"{NAMESPACE}/tf", keep("tf"), qos.telemetry(100)),
+        node.create_subscription(WrenchStamped, f"{NAMESPACE}/wheel_forces/front_left",
+                                 keep("wheel"), qos.telemetry(100)),
+        node.create_subscription(MarkerArray, f"{NAMESPACE}/terrain", keep("terrain"),
+                                 qos.latched()),
+    ]
+    telemetry = RoverTelemetry(node, NAMESPACE, RATE)
+    ros.wait_for(telemetry.wants_terrain, 10.0, "the terrain subscriber")
+    relief = build_relief(scenario, model, default_components())
+    samples = []
+    published = []
+
+    def observe(sample):
+        if not samples:
+            telemetry.begin(model, relief, soft=False, origin_time=1000.0)
+        samples.append(sample)
+        if telemetry.observe(sample):
+            published.append(sample)
+
+    result = evaluate("exomars", {}, scenario, observer=observe)
+    assert result.status == "ok", result.message
+    ros.wait_for(lambda: len(received["odom"]) == len(published), 10.0, "every odometry message")
+    ros.wait_for(lambda: received["terrain"], 10.0, "the terrain marker")
+    yield {"model": model, "scenario": scenario, "relief": relief, "samples": samples,
+           "published": published, "received": received, "telemetry": telemetry}
+    for subscription in subscriptions:
+        node.destroy_subscription(subscription)
+
+
+def test_decimated_to_the_telemetry_rate(run) -> None:
+    published = run["published"]
+    times = np.array([s.time for s in published])
+    # one message per period of simulated time: the first sample at or after its start
+    assert np.array_equal(np.floor(times * RATE + 1e-9), np.arange(len(times)))
+    span = run["samples"][-1].time
+    assert len(published) == pytest.approx(span * RATE, abs=1)
+    stamps = [time_seconds(m.header.stamp) - 1000.0 for m in run["received"]["odom"]]
+    assert stamps == pytest.approx(times.tolist(), abs=1e-6)
+
+
+def test_odometry_is_the_base_pose_and_body_frame_twist(run) -> None:
+    for msg, sample in zip(run["received"]["odom"], run["published"], strict=True):
+        assert msg.header.frame_id == "odom" and msg.child_frame_id == "base_link"
+        p, q = msg.pose.pose.position, msg.pose.pose.orientation
+        assert [p.x, p.y, p.z] == pytest.approx(sample.base_position.tolist(), abs=1e-9)
+        orientation = np.array([q.x, q.y, q.z, q.w])
+        v = msg.twist.twist.linear
+        # the body-frame twist rotated back to the world is the world velocity
+        assert rotate_vector(orientation, np.array([v.x, v.y, v.z])) == pytest.approx(
+            sample.base_linear_velocity, abs=1e-9)
+
+
+def test_rover_drives_forward_in_odometry(run) -> None:
+    odom = run["received"]["odom"]
+    travelled = odom[-1].pose.pose.position.x - odom[0].pose.pose.position.x
+    drive = run["scenario"].drive
+    assert 0.3 * drive.speed * drive.duration < travelled <= 1.05 * drive.speed * drive.duration
+    assert np.mean([m.twist.twist.linear.x for m in odom[len(odom) // 2:]]) == pytest.approx(
+        drive.speed, rel=0.5)
+
+
+def test_imu_at_rest_reads_one_gravity_up(run) -> None:
+    g = run["scenario"].sim.gravity
+    msg = run["received"]["imu"][0]  # the first sample: the rover is set down, not moving
+    a = msg.linear_acceleration
+    assert [a.x, a.y, a.z] == pytest.approx([0.0, 0.0, g], abs=0.05 * g)
+
+
+def test_wheel_forces_at_rest_carry_the_weight(run) -> None:
+    model = run["model"]
+    settled = [s for s in run["published"] if s.time <= run["scenario"].sim.settle_time]
+    sample = settled[-1]
+    weight = model.mass_kg * run["scenario"].sim.gravity
+    assert sample.wheel_forces[:, 2].sum() == pytest.approx(weight, rel=0.1)
+    msg = run["received"]["wheel"][len(settled) - 1]
+    assert msg.header.frame_id == "odom"
+    assert msg.wrench.force.z == pytest.approx(sample.wheel_forces[0, 2], abs=1e-9)
+
+
+def test_joint_states_name_every_moving_joint(run) -> None:
+    tree = FrameTree(run["model"].urdf)
+    msg = run["received"]["joints"][-1]
+    assert list(msg.name) == tree.moving_joint_names
+    assert len(msg.position) == len(msg.name)
+
+
+def test_tf_chain_reaches_the_wheels_where_pybullet_has_them(run) -> None:
+    model = run["model"]
+    msg, sample = run["received"]["tf"][1], run["published"][1]
+    edges = {t.child_frame_id: t for t in msg.transforms}
+    static = FrameTree(model.urdf).joint_transforms(np.zeros(22), moving=False)
+    fixed = {t.child: t for t in static}
+
+    def pose(frame):
+        if frame == "odom":
+            return np.zeros(3), np.array([0.0, 0.0, 0.0, 1.0])
+        if frame in edges:
+            t = edges[frame]
+            parent, tr, rq = t.header.frame_id, t.transform.translation, t.transform.rotation
+            translation, rotation = np.array([tr.x, tr.y, tr.z]), np.array(
+                [rq.x, rq.y, rq.z, rq.w])
+        else:
+            t = fixed[frame]
+            parent, translation, rotation = t.parent, t.translation, t.rotation
+        position, orientation = pose(parent)
+        return (position + rotate_vector(orientation, translation),
+                quaternion_multiply(orientation, rotation))
+
+    for wheel, expected in zip(model.wheels, sample.wheel_positions, strict=True):
+        assert pose(wheel.link)[0] == pytest.approx(expected, abs=2e-3)
+
+
+def test_terrain_marker_covers_the_relief(run) -> None:
+    marker = run["received"]["terrain"][-1].markers[0]
+    relief = run["relief"]
+    assert marker.type == Marker.TRIANGLE_LIST and marker.header.frame_id == "odom"
+    points = np.array([[p.x, p.y, p.z] for p in marker.points])
+    assert len(points) % 3 == 0
+    xmin, xmax, ymin, ymax = relief.extent
+    assert points[:, 0].min() == pytest.approx(xmin) and points[:, 0].max() == pytest.approx(xmax)
+    assert points[:, 1].min() == pytest.approx(ymin) and points[:, 1].max() == pytest.approx(ymax)
+    assert points[:, 2].max() == pytest.approx(relief.heights.max())
+
+
+def test_large_reliefs_are_coarsened_under_the_triangle_budget() -> None:
+    relief = Relief(np.random.default_rng(1).normal(0.0, 0.01, (301, 401)), 0.01)
+    coarse = coarsened(relief, max_triangles=20_000)
+    ny, nx = coarse.shape
+    assert 2 * (nx - 1) * (ny - 1) <= 20_000
+    assert coarse.extent[0] == relief.extent[0] and coarse.cell > relief.cell
+    stamp = Odometry().header.stamp
+    marker = terrain_marker(relief, "odom", stamp, soft=True)
+    assert len(marker.points) <= 3 * (20_000 + 4 * (nx + ny))  # top, walls and bottom
+
+
+def test_rut_grid_marker_draws_cells_at_the_rut_bottom() -> None:
+    relief = Relief(np.full((11, 21), 0.2), 0.1, (0.0, -0.5))
+    grid = SoilGrid((0.0, -0.5), 0.05, (20, 40))
+    grid.imprint(1.0, 0.0, 0.0, 0.1, 0.3, 0.02)
+    marker = rut_grid_marker(grid, relief, "odom", Odometry().header.stamp)
+    points = np.array([[p.x, p.y, p.z] for p in marker.points])
+    assert marker.type == Marker.CUBE_LIST and len(points) == int(np.sum(grid.rut_depth > 1e-3))
+    assert points[:, 2] == pytest.approx(0.2 - 0.02)
+    assert np.all(np.abs(points[:, 0] - 1.0) <= 0.15 + 1e-9)
+    assert np.all(np.abs(points[:, 1]) <= 0.05 + 1e-9)
+
+
+def test_robot_description_is_latched_for_late_subscribers(ros, run) -> None:
+    got = []
+    subscription = ros.node.create_subscription(String, f"{NAMESPACE}/robot_description",
+                                                got.append, qos.latched())
+    try:
+        ros.wait_for(lambda: got, 10.0, "the latched robot_description")
+        assert got[-1].data == run["model"].urdf
+    finally:
+        ros.node.destroy_subscription(subscription)
