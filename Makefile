@@ -17,7 +17,8 @@ lint: install
 	$(VENV)/bin/ruff check .
 
 demo: install
-	$(VENV)/bin/rot evaluate --rover exomars --scenario all
+	$(VENV)/bin/rot optimize scenarios/studies/demo.yaml --out demo_out --quiet
+	@echo "demo: summary in demo_out/summary.json, node logs in demo_out/logs"
 
 bench: install
 	$(PY) benchmarks/bench_terramech.py --json
