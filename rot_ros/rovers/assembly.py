@@ -87,6 +87,10 @@ DRIVE_SPEED = 2.0
 """Drive actuator speed limit [rad/s] (0.25 m/s on a 0.125 m wheel)."""
 
 STEER_TORQUE = 20.0
+
+SIDES = (("left", 1), ("right", -1))
+"""Side names and the sign of y on that side."""
+
 """Steering actuator torque limit [N m]."""
 
 STEER_SPEED = 0.5

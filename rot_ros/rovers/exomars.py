@@ -32,10 +32,10 @@ from rot_ros.rovers.additional_masses import (
     TRANSVERSAL_BOGIE_ELECTRONICS,
 )
 from rot_ros.rovers.analysis import analyse
-from rot_ros.rovers.assembly import BODY_BOX, RoverAssembly
+from rot_ros.rovers.assembly import BODY_BOX, SIDES, RoverAssembly
 from rot_ros.rovers.concept import RoverConcept, parameter_table
 from rot_ros.rovers.model import WHEEL_ORDER, RoverModel, WheelJoints
-from rot_ros.rovers.parameter import Parameter
+from rot_ros.rovers.parameter import VEHICLE_TRACK, WHEEL_RADIUS, WHEEL_WIDTH, Parameter
 from rot_ros.rovers.parts import beam_section
 from rot_ros.rovers.urdf import Joint
 
@@ -48,8 +48,6 @@ REAR_BOGIE_LIMIT = 0.4
 HANGER_INSET = 0.1
 """Distance of the frame hangers from the rear pivot and from the body's front end [m]."""
 
-SIDES = (("left", 1), ("right", -1))
-
 
 class ExoMarsConcept(RoverConcept):
     """ExoMars-type triple bogie, six steered and driven wheels."""
@@ -61,12 +59,11 @@ class ExoMarsConcept(RoverConcept):
                   "rear wheel axle to the pivot (centre) of the side bogies, along x"),
         Parameter("front_bogie_length", 0.64, 0.38, 0.90, "m",
                   "front to middle wheel axle of a side bogie, along x"),
-        Parameter("wheel_width", 0.10, 0.06, 0.14, "m", "wheel width along its axle"),
-        Parameter("wheel_radius", 0.125, 0.075, 0.175, "m", "wheel outer radius"),
+        WHEEL_WIDTH,
+        WHEEL_RADIUS,
         Parameter("wheel_axis_to_bogie", 0.205, 0.14, 0.29, "m",
                   "vertical leg from the wheel axis up to the bogie beam"),
-        Parameter("vehicle_track", 1.0, 0.6, 1.4, "m",
-                  "left to right wheel centre, along y"),
+        VEHICLE_TRACK,
         Parameter("suspension_to_box_cm", 0.3, 0.2, 0.42, "m",
                   "suspension pivot plane up to the centre of mass of the body box"),
     )

@@ -49,3 +49,10 @@ class Parameter:
         """The allowed range for messages, e.g. ``"[0.075, 0.175] m"``."""
         unit = f" {self.unit}" if self.unit else ""
         return f"[{self.low:g}, {self.high:g}]{unit}"
+
+
+# Parameters every built-in concept shares: same wheels and track, so concepts compare.
+WHEEL_WIDTH = Parameter("wheel_width", 0.10, 0.06, 0.14, "m", "wheel width along its axle")
+WHEEL_RADIUS = Parameter("wheel_radius", 0.125, 0.075, 0.175, "m", "wheel outer radius")
+VEHICLE_TRACK = Parameter("vehicle_track", 1.0, 0.6, 1.4, "m",
+                          "left to right wheel centre, along y")

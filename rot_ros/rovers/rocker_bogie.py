@@ -41,10 +41,10 @@ from rot_ros.rovers.additional_masses import (
     TRANSVERSAL_BOGIE_ELECTRONICS,
 )
 from rot_ros.rovers.analysis import analyse
-from rot_ros.rovers.assembly import BODY_BOX, RoverAssembly
+from rot_ros.rovers.assembly import BODY_BOX, SIDES, RoverAssembly
 from rot_ros.rovers.concept import RoverConcept, parameter_table
 from rot_ros.rovers.model import WHEEL_ORDER, RoverModel, WheelJoints
-from rot_ros.rovers.parameter import Parameter
+from rot_ros.rovers.parameter import VEHICLE_TRACK, WHEEL_RADIUS, WHEEL_WIDTH, Parameter
 from rot_ros.rovers.parts import beam_section
 from rot_ros.rovers.urdf import Joint
 
@@ -59,8 +59,6 @@ BOGIE_LIMIT = 0.8
 
 DIFFERENTIAL_RATIO = 1.0
 """PyBullet ``gearRatio`` between the rocker pivots: opposite rotation (dq_a + dq_b = 0)."""
-
-SIDES = (("left", 1), ("right", -1))
 
 
 class RockerBogieConcept(RoverConcept):
@@ -77,10 +75,9 @@ class RockerBogieConcept(RoverConcept):
                   "middle to rear wheel axle, along x (bogie pivot at the centre)"),
         Parameter("rocker_pivot_height", 0.33, 0.22, 0.46, "m",
                   "rocker pivot above the wheel axles"),
-        Parameter("wheel_radius", 0.125, 0.075, 0.175, "m", "wheel outer radius"),
-        Parameter("wheel_width", 0.10, 0.06, 0.14, "m", "wheel width along its axle"),
-        Parameter("vehicle_track", 1.0, 0.6, 1.4, "m",
-                  "left to right wheel centre, along y"),
+        WHEEL_RADIUS,
+        WHEEL_WIDTH,
+        VEHICLE_TRACK,
         Parameter("suspension_to_box_cm", 0.3, 0.2, 0.42, "m",
                   "rocker pivot plane up to the centre of mass of the body box"),
     )
