@@ -17,5 +17,5 @@ obstacles:
     ahead: 0.45
     embed: 0.01
 drive: {speed: 0.15, duration: 10.0}
-sim: {time_step: 0.01, solver_iterations: 15, settle_time: 1.0, sample_every: 3}
+sim: {time_step: 0.02, solver_iterations: 15, settle_time: 1.0, sample_every: 3}
 objectives: [overall_mass, average_power, accumulated_sinkage]

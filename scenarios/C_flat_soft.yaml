@@ -10,5 +10,5 @@ terrain:
   soil: default
   relief: {generator: flat, length: 4.5, width: 2.6, cell: 0.05}
 drive: {speed: 0.15, duration: 10.0}
-sim: {time_step: 0.01, solver_iterations: 15, settle_time: 1.0, sample_every: 3}
+sim: {time_step: 0.02, solver_iterations: 15, settle_time: 1.0, sample_every: 3}
 objectives: [average_power, accumulated_sinkage]

@@ -10,6 +10,6 @@ terrain:
   type: rigid
   friction: 1.0
   relief: {generator: flat, length: 3.0, width: 2.6, cell: 0.1}
-tilt: {start_deg: 25.0, rate_deg_s: 6.0, max_deg: 75.0, lift_fraction: 0.02}
+tilt: {start_deg: 25.0, rate_deg_s: 6.0, max_deg: 75.0, lift_height: 0.01}
 sim: {time_step: 0.02, solver_iterations: 15, settle_time: 0.5, sample_every: 3}
 objectives: [stability]

@@ -6,6 +6,7 @@ origins up to the root (base) link. Everything here is expressed in the base lin
 
 from __future__ import annotations
 
+import functools
 import math
 from collections.abc import Iterator
 from dataclasses import dataclass
@@ -16,14 +17,17 @@ from rot_ros.errors import ConfigError
 from rot_ros.rovers.urdf import Box, Cylinder, Joint, Pose, Robot, Shape, Sphere
 
 
+@functools.lru_cache(maxsize=1024)
 def rotation_from_rpy(rpy: tuple[float, float, float]) -> np.ndarray:
     """Rotation matrix of URDF fixed-axis angles: ``Rz(yaw) @ Ry(pitch) @ Rx(roll)``.
+
+    A rover has a handful of distinct joint angles, so the matrices are cached.
 
     Args:
         rpy: Roll, pitch, yaw [rad].
 
     Returns:
-        The 3x3 rotation matrix.
+        The 3x3 rotation matrix (read-only: it is shared).
     """
     roll, pitch, yaw = rpy
     cr, sr = math.cos(roll), math.sin(roll)
@@ -32,7 +36,9 @@ def rotation_from_rpy(rpy: tuple[float, float, float]) -> np.ndarray:
     rx = np.array([[1.0, 0.0, 0.0], [0.0, cr, -sr], [0.0, sr, cr]])
     ry = np.array([[cp, 0.0, sp], [0.0, 1.0, 0.0], [-sp, 0.0, cp]])
     rz = np.array([[cy, -sy, 0.0], [sy, cy, 0.0], [0.0, 0.0, 1.0]])
-    return rz @ ry @ rx
+    matrix = rz @ ry @ rx
+    matrix.flags.writeable = False
+    return matrix
 
 
 def pose_matrix(pose: Pose) -> np.ndarray:

@@ -6,6 +6,7 @@ rover model is a primitive whose mass and extent follow from its dimensions.
 
 from __future__ import annotations
 
+import functools
 import math
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass
@@ -243,8 +244,9 @@ def _joint_element(joint: Joint) -> ET.Element:
     return element
 
 
+@functools.lru_cache(maxsize=64)
 def parse_urdf(text: str, source: str = "URDF") -> Robot:
-    """Parse URDF XML text.
+    """Parse URDF XML text (the robot is immutable, so the last documents are cached).
 
     Args:
         text: The XML document.

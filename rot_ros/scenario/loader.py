@@ -7,6 +7,7 @@ by adding a file there or to a folder listed in ``ROT_SCENARIOS_PATH``.
 
 from __future__ import annotations
 
+import functools
 import os
 from pathlib import Path
 
@@ -41,12 +42,18 @@ def scenario_folders() -> list[Path]:
     return [folder for folder in folders if folder.is_dir()]
 
 
+@functools.lru_cache(maxsize=256)
+def _file_scenario_id(path: Path, modified_ns: int) -> str:
+    """Id of the scenario in a file, read once per version of the file."""
+    return str(read_yaml_mapping(path).get("id", path.stem))
+
+
 def scenario_files() -> dict[str, Path]:
     """Map each scenario id to its file (the first folder wins)."""
     files: dict[str, Path] = {}
     for folder in scenario_folders():
         for path in sorted(folder.glob("*.yaml")):
-            scenario_id = str(read_yaml_mapping(path).get("id", path.stem))
+            scenario_id = _file_scenario_id(path, path.stat().st_mtime_ns)
             files.setdefault(scenario_id.upper(), path)
     return files
 
@@ -188,7 +195,7 @@ def _tilt(fields: Fields) -> TiltSpec:
         start_deg=fields.number("start_deg", 20.0, low=0.0, high=80.0),
         rate_deg_s=fields.number("rate_deg_s", 5.0, positive=True, high=45.0),
         max_deg=fields.number("max_deg", 75.0, low=1.0, high=89.0),
-        lift_fraction=fields.number("lift_fraction", 0.02, positive=True, high=0.5),
+        lift_height=fields.number("lift_height", 0.01, positive=True, high=0.2),
         axes=axes,
         lock_suspension=fields.boolean("lock_suspension", False),
     )

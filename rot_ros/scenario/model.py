@@ -94,8 +94,8 @@ class TiltSpec:
         start_deg: Angle the table reaches quickly, well below any tip-over [deg].
         rate_deg_s: Quasi-static tilt rate after ``start_deg`` [deg/s].
         max_deg: Angle at which the phase ends if the rover has not tipped [deg].
-        lift_fraction: Uphill wheels carrying less than this fraction of the weight
-            count as lifted, i.e. tipped over.
+        lift_height: Mean height [m] of the uphill wheels' lowest points above the table
+            at which the rover counts as tipped over (clear lift-off).
         axes: Phases in order: ``lateral`` (about the heading), ``longitudinal`` (about
             the lateral axis, nose down and nose up).
         lock_suspension: Lock the passive joints (a rigid-ified rover).
@@ -104,7 +104,7 @@ class TiltSpec:
     start_deg: float = 20.0
     rate_deg_s: float = 5.0
     max_deg: float = 75.0
-    lift_fraction: float = 0.02
+    lift_height: float = 0.01
     axes: tuple[str, ...] = ("lateral", "longitudinal")
     lock_suspension: bool = False
 

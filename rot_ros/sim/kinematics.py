@@ -5,22 +5,6 @@ from __future__ import annotations
 import numpy as np
 
 
-def rotate(quaternions: np.ndarray, vectors: np.ndarray) -> np.ndarray:
-    """Rotate vectors by unit quaternions, row by row.
-
-    Args:
-        quaternions: (n, 4) quaternions in PyBullet order (x, y, z, w).
-        vectors: (n, 3) vectors in the rotated frames.
-
-    Returns:
-        (n, 3) vectors in the world frame.
-    """
-    q = quaternions[:, :3]
-    w = quaternions[:, 3:4]
-    t = 2.0 * cross_rows(q, vectors)
-    return vectors + w * t + cross_rows(q, t)
-
-
 def cross_rows(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """Row-wise cross product of (n, 3) arrays (np.cross costs ~10x more on small arrays)."""
     return np.column_stack((a[:, 1] * b[:, 2] - a[:, 2] * b[:, 1],
@@ -48,3 +32,45 @@ def normalize_rows(vectors: np.ndarray) -> np.ndarray:
     """Scale each row to unit length (rows of zero length stay zero)."""
     norms = np.linalg.norm(vectors, axis=1, keepdims=True)
     return vectors / np.maximum(norms, 1e-12)
+
+
+def axis_rotation_map(local_axes: np.ndarray) -> np.ndarray:
+    """Coefficients that turn quaternion products into rotated axes.
+
+    For a unit quaternion (x, y, z, w) = (v, w), R a = (w^2 - v.v) a + 2 v (v.a)
+    + 2 w (v x a): every component is a quadratic form in the quaternion, so the world
+    axes of all links are one batched product of the (4 x 4) outer products q q^T with
+    these (16 x 3) maps (see :func:`rotate_axes`).
+
+    Args:
+        local_axes: (n, 3) axes in the link frames.
+
+    Returns:
+        (n, 16, 3) maps, row ``4 i + j`` for the product q_i q_j.
+    """
+    maps = np.zeros((len(local_axes), 4, 4, 3))
+    for row, a in enumerate(local_axes):
+        for k in range(3):
+            maps[row, 3, 3, k] += a[k]
+            for m in range(3):
+                maps[row, m, m, k] -= a[k]
+                maps[row, k, m, k] += 2.0 * a[m]
+        for k, j, m in ((0, 1, 2), (1, 2, 0), (2, 0, 1)):  # (v x a)_k = v_j a_m - v_m a_j
+            maps[row, 3, j, k] += 2.0 * a[m]
+            maps[row, 3, m, k] -= 2.0 * a[j]
+    return maps.reshape(len(local_axes), 16, 3)
+
+
+def rotate_axes(quaternions: np.ndarray, maps: np.ndarray) -> np.ndarray:
+    """Fixed link axes in the world frame, for all links in one batched product.
+
+    Args:
+        quaternions: (n, 4) unit quaternions (x, y, z, w) of the links.
+        maps: (n, 16, 3) from :func:`axis_rotation_map` of the links' axes.
+
+    Returns:
+        (n, 3) world axes.
+    """
+    n = len(quaternions)
+    products = (quaternions[:, :, None] * quaternions[:, None, :]).reshape(n, 1, 16)
+    return (products @ maps).reshape(n, 3)

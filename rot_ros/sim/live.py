@@ -124,7 +124,7 @@ class LiveRun:
         soil = get_soil(self.scenario.soil or "default")
         return SoftSoilContact(world.client, handles.body, handles.wheel_links,
                                handles.wheel_axes, self.model, soil, world.relief,
-                               self.scenario.sim.gravity)
+                               self.scenario.sim.gravity, self.scenario.sim.time_step)
 
     @property
     def time(self) -> float:

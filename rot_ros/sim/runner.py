@@ -4,8 +4,8 @@ Drive scenarios settle the rover with its wheels braked, then command every driv
 to the scenario's speed for its duration. Tilt scenarios (the tilt table) rotate gravity
 about the rover's heading, then about its lateral axis (nose down and nose up), which
 is the same as tilting a rigid plane under a braked rover held by a low stop at its
-downhill wheels; the tip-over angle is the table angle at which the uphill wheels carry
-(almost) nothing.
+downhill wheels; the tip-over angle is the table angle at which the uphill wheels have
+lifted clear off the table.
 """
 
 from __future__ import annotations
@@ -19,7 +19,7 @@ from rot_ros.bullet import pybullet
 from rot_ros.errors import SimulationDivergedError
 from rot_ros.rovers import RoverModel
 from rot_ros.scenario.model import Scenario, ScenarioKind, TerrainType, TiltSpec
-from rot_ros.sim.kinematics import normalize_rows, rotate
+from rot_ros.sim.kinematics import axis_rotation_map, normalize_rows, rotate_axes
 from rot_ros.sim.soft_soil import SoftSoilContact
 from rot_ros.sim.trace import Sample, Trace
 from rot_ros.sim.world import World
@@ -37,6 +37,10 @@ MAX_DEPTH_BELOW_GROUND = 2.0  # [m]
 STOP_HEIGHT_PER_RADIUS = 0.15
 STOP_THICKNESS = 0.05  # [m]
 STOP_GAP = 0.002  # [m]
+# Time [s] over which the drive command rises to the scenario's speed: a rover's motors
+# accelerate gently, and a step command would make the start-up a jolt that depends on
+# the time step.
+DRIVE_RAMP_TIME = 1.0
 # Time [s] over which the table reaches its start angle.
 TILT_RAMP_TIME = 1.0
 
@@ -63,6 +67,9 @@ class Recorder:
         self.radius = np.array([w.radius for w in world.model.wheels])
         self.wheel_row = {link: i for i, link in enumerate(world.rover.wheel_links)}
         self.gravity = np.array([0.0, 0.0, -world.scenario.sim.gravity])
+        self.axle_map = axis_rotation_map(world.rover.wheel_axes)
+        self.up = np.array([0.0, 0.0, 1.0])
+        self.lowest_ground = float(world.relief.heights.min())
 
     def sample(self, time: float) -> Sample:
         """Read the current state.
@@ -90,9 +97,9 @@ class Recorder:
         drive_torques = np.array([joints[j][3] for j in handles.drive_joints])
         wheel_rows = np.array([links[i][4] + links[i][5] for i in handles.wheel_links])
         wheel_positions = wheel_rows[:, :3]
-        axle = rotate(wheel_rows[:, 3:], handles.wheel_axes)
-        up = -self.gravity / np.linalg.norm(self.gravity)
-        down = normalize_rows(-up + (axle @ up)[:, None] * axle)
+        axle = rotate_axes(wheel_rows[:, 3:], self.axle_map)
+        # lowest rim points towards the ground (the table, when gravity tilts)
+        down = normalize_rows(axle[:, 2:3] * axle - self.up)
         contact_points = wheel_positions + self.radius[:, None] * down
         n = len(handles.wheel_links)
         if self.soft is not None:
@@ -100,7 +107,7 @@ class Recorder:
             normal_forces = state.normal_force.copy()
             sinkage = state.sinkage.copy()
             slip = state.slip.copy()
-            wheel_forces = normal_forces[:, None] * up
+            wheel_forces = state.force.copy()
         else:
             normal_forces = np.zeros(n)
             wheel_forces = np.zeros((n, 3))
@@ -147,8 +154,7 @@ class Recorder:
             raise SimulationDivergedError(
                 f"exploding state at t = {sample.time:.2f} s: body speed {speed:.3g} m/s, "
                 f"spin {spin:.3g} rad/s")
-        ground = float(self.world.relief.height_at(*sample.base_position[:2])[()])
-        if sample.base_position[2] < ground - MAX_DEPTH_BELOW_GROUND:
+        if sample.base_position[2] < self.lowest_ground - MAX_DEPTH_BELOW_GROUND:
             raise SimulationDivergedError(
                 f"the body fell through the ground at t = {sample.time:.2f} s")
 
@@ -190,7 +196,8 @@ def _soft_contact(world: World) -> SoftSoilContact | None:
     soil = get_soil(scenario.soil or "default")
     handles = world.rover
     return SoftSoilContact(world.client, handles.body, handles.wheel_links, handles.wheel_axes,
-                           world.model, soil, world.relief, scenario.sim.gravity)
+                           world.model, soil, world.relief, scenario.sim.gravity,
+                           scenario.sim.time_step)
 
 
 def _drive(world: World, observer: Observer | None, should_stop: StopRequest | None) -> Trace:
@@ -203,9 +210,10 @@ def _drive(world: World, observer: Observer | None, should_stop: StopRequest | N
     settle_steps = round(settings.settle_time / settings.time_step)
     command_steps = round(scenario.drive.duration / settings.time_step)
     trace = Trace(sample_interval=settings.sample_every * settings.time_step)
+    ramp_steps = max(1, round(DRIVE_RAMP_TIME / settings.time_step))
     for step in range(settle_steps + command_steps):
-        if step == settle_steps:
-            world.drive(scenario.drive.speed)
+        if settle_steps <= step < settle_steps + ramp_steps:
+            world.drive(scenario.drive.speed * (step - settle_steps + 1) / ramp_steps)
         if soft is not None:
             soft.apply()
         p.stepSimulation()
@@ -299,7 +307,7 @@ def _tilt_phase(world: World, tilt: TiltSpec, downhill: np.ndarray, trace: Trace
     # wheels on the downhill edge carry the rover at tip-over; all others lift
     edge = centres @ downhill
     uphill = edge < edge.max() - 0.25 * max(w.radius for w in wheels)
-    weight = world.model.mass_kg * settings.gravity
+    ground = float(world.relief.heights.flat[0])
     dt = settings.time_step
     settle_steps = round(settings.settle_time / dt)
     ramp_steps = round(TILT_RAMP_TIME / dt)
@@ -329,9 +337,8 @@ def _tilt_phase(world: World, tilt: TiltSpec, downhill: np.ndarray, trace: Trace
                 observer(sample)
             if should_stop is not None and should_stop():
                 raise RunCancelledError
-            if step >= settle_steps + ramp_steps and (
-                    sample.wheel_normal_forces[uphill].sum()
-                    < tilt.lift_fraction * weight * math.cos(tilt_rad)):
+            lift = sample.contact_points[uphill, 2].mean() - ground
+            if step >= settle_steps + ramp_steps and lift >= tilt.lift_height:
                 break
     steps = step + 1
     return angle, steps, clock + steps * dt

@@ -16,19 +16,24 @@ import numpy as np
 from rot_ros.bullet import pybullet
 from rot_ros.errors import RotError
 from rot_ros.rovers import RoverModel
-from rot_ros.sim.kinematics import cross_rows, normalize_rows, rotate
+from rot_ros.sim.kinematics import axis_rotation_map, cross_rows, normalize_rows, rotate_axes
 from rot_ros.terrain import Relief
-from rot_ros.terramechanics import Soil, SoilGrid, WheelSoilContact, solve_steady_state
+from rot_ros.terramechanics import Soil, SoilGrid, WheelSoilContact
 
 # Below this speed [m/s] slip is measured against it, so a wheel at rest has no slip
-# singularity (and the velocity-dependent shear force stays stable at the time step).
+# singularity.
 SLIP_SPEED_FLOOR = 0.05
+# Distance [m] a wheel rolls while its slip and slip angle settle to new values (the
+# relaxation length of tyre models): the soil's shear builds up over the contact patch,
+# not at once, and an instantaneous slip would make the tangential forces a stiff
+# velocity feedback that explodes at the physics time step.
+RELAXATION_LENGTH = 0.05
 # Damping ratio of the wheel's vertical motion on the soil's pressure-sinkage stiffness.
 DAMPING_RATIO = 0.7
-# Soil grid cell [m], and steps between two updates of the ruts (the wheels move less
-# than a cell meanwhile; each update imprints a footprint long enough to leave no gap).
+# Soil grid cell [m], and simulated time [s] between two updates of the ruts; each
+# update imprints the stretch each wheel's lowest point covered since the last one.
 GRID_CELL = 0.02
-GRID_UPDATE_STEPS = 5
+GRID_UPDATE_PERIOD = 0.1
 
 
 class BoggedDownError(RotError):
@@ -47,6 +52,7 @@ class SoilState:
         drawbar_pull: Force along the heading [N].
         lateral_force: Force along the axle [N].
         resisting_torque: Soil moment against the spin [N m].
+        force: (n_wheels, 3) total soil force on each wheel, world frame [N].
     """
 
     sinkage: np.ndarray
@@ -56,10 +62,17 @@ class SoilState:
     drawbar_pull: np.ndarray
     lateral_force: np.ndarray
     resisting_torque: np.ndarray
+    force: np.ndarray
 
 
 class SoftSoilContact:
     """Wheel-soil forces of one rover on a deformable relief.
+
+    The forces are explicit in the wheel states of the step, so the two fast modes they
+    act on are treated so as to stay stable at the scenarios' time steps: the slip and
+    slip angle relax towards their kinematic values over :data:`RELAXATION_LENGTH`
+    (steady-state forces are unchanged), and the vertical damping is taken implicitly on
+    each wheel's effective vertical mass, from the rover's mass matrix.
 
     Args:
         client: The physics client.
@@ -70,10 +83,12 @@ class SoftSoilContact:
         soil: Soil under every wheel.
         relief: Undisturbed soil surface.
         gravity: Magnitude of gravity [m/s^2].
+        time_step: Physics time step [s].
     """
 
     def __init__(self, client, body: int, wheel_links: list[int], wheel_axes: np.ndarray,
-                 model: RoverModel, soil: Soil, relief: Relief, gravity: float) -> None:
+                 model: RoverModel, soil: Soil, relief: Relief, gravity: float,
+                 time_step: float) -> None:
         self.client = client
         self.body = body
         self.links = list(wheel_links)
@@ -82,33 +97,110 @@ class SoftSoilContact:
         self.radius = np.array([w.radius for w in model.wheels])
         self.width = np.array([w.width for w in model.wheels])
         self.relief = relief
+        self.time_step = float(time_step)
         self.flat = float(np.ptp(relief.heights)) == 0.0
         self.contact = WheelSoilContact(soil, self.radius, self.width, gravity=gravity)
         xmin, xmax, ymin, ymax = relief.extent
         shape = (int(np.ceil((ymax - ymin) / GRID_CELL)) + 1,
                  int(np.ceil((xmax - xmin) / GRID_CELL)) + 1)
         self.grid = SoilGrid((xmin, ymin), GRID_CELL, shape)
+        self.vertical_mass = self._vertical_masses()
+        self.bekker_modulus = np.array([soil.pressure_modulus(b) for b in self.width])
         self.damping = self._damping(model, soil, gravity)
+        self.axle_map = axis_rotation_map(self.local_axes)
+        self._relaxation_rate = -self.time_step / RELAXATION_LENGTH
+        self._reload_patch = (soil.reload_stiffness_Pa_m * self.width
+                              * np.sqrt(2.0 * self.radius))
+        self._flat_heading = np.zeros((len(self.links), 3))
+        self.exponent = soil.n
+        self.reload_stiffness = soil.reload_stiffness_Pa_m
         n = len(self.links)
-        self.state = SoilState(*(np.zeros(n) for _ in range(7)))
+        self.state = SoilState(*(np.zeros(n) for _ in range(7)), force=np.zeros((n, 3)))
         self.client_id = client._client
         self.surface_height = np.full(n, float(relief.heights.flat[0]))
         self.up = np.tile([0.0, 0.0, 1.0], (n, 1))
         self.rut = np.zeros(n)
+        self.slip = np.zeros(n)
+        self.slip_angle = np.zeros(n)
+        self.vertical_speed = np.zeros(n)
+        self.update_steps = max(1, round(GRID_UPDATE_PERIOD / self.time_step))
+        self.imprinted: np.ndarray | None = None
         self.steps = -1
 
+    def _vertical_masses(self) -> np.ndarray:
+        """Mass [kg] each wheel centre offers to a vertical force, from the mass matrix."""
+        p = self.client
+        movable = [j for j in range(p.getNumJoints(self.body))
+                   if p.getJointInfo(self.body, j)[2] != pybullet.JOINT_FIXED]
+        positions = [p.getJointState(self.body, j)[0] for j in movable]
+        zeros = [0.0] * len(movable)
+        inverse = np.linalg.inv(np.array(p.calculateMassMatrix(self.body, positions)))
+        masses = []
+        for link in self.links:
+            linear, _ = p.calculateJacobian(self.body, link, [0.0, 0.0, 0.0], positions,
+                                            zeros, zeros)
+            row = np.array(linear)[2]
+            masses.append(1.0 / float(row @ inverse @ row))
+        return np.array(masses)
+
     def _damping(self, model: RoverModel, soil: Soil, gravity: float) -> np.ndarray:
-        """Vertical damping [N s/m] from the soil stiffness at the static load."""
-        n = len(model.wheels)
-        load = model.mass_kg * gravity / n
-        mass = model.mass_kg / n
-        coefficients = []
-        for radius, width in zip(self.radius, self.width, strict=True):
-            low = solve_steady_state(soil, radius, width, 0.9 * load, 0.0).sinkage_m
-            high = solve_steady_state(soil, radius, width, 1.1 * load, 0.0).sinkage_m
-            stiffness = 0.2 * load / max(high - low, 1e-9)
-            coefficients.append(2.0 * DAMPING_RATIO * np.sqrt(stiffness * mass))
-        return np.array(coefficients)
+        """Vertical damping [N s/m] from the soil stiffness at the static load.
+
+        Bekker's static sinkage of a rigid wheel, z = (3 W / ((3 - n) b k sqrt(2 r)))
+        ^ (2 / (2 n + 1)), gives the stiffness dW/dz = (n + 1/2) W / z.
+        """
+        load = model.mass_kg * gravity / len(model.wheels)
+        n = soil.n
+        sinkage = (3.0 * load / ((3.0 - n) * self.width * self.bekker_modulus
+                                 * np.sqrt(2.0 * self.radius))) ** (2.0 / (2.0 * n + 1.0))
+        stiffness = (n + 0.5) * load / sinkage
+        return 2.0 * DAMPING_RATIO * np.sqrt(stiffness * self.vertical_mass)
+
+    def _normal_force(self, sinkage: np.ndarray, static: np.ndarray,
+                      vertical: np.ndarray) -> np.ndarray:
+        """Normal force of this step, linearly implicit in each wheel's vertical motion.
+
+        The force is the one at the end of the step (backward Euler on the soil's
+        stiffness and damping), so the stiff reload line of a rut integrates stably at
+        any time step. The rest of the rover's pull on the wheel is taken from its
+        vertical acceleration over the last step.
+
+        Args:
+            sinkage: Sinkage of each wheel [m].
+            static: Soil normal force at that sinkage [N].
+            vertical: Vertical speed of each wheel centre along the normal [m/s].
+        """
+        dt, mass = self.time_step, self.vertical_mass
+        depth = np.clip(sinkage, 1e-3, self.radius)
+        engaged = depth - self.rut
+        on_reload = (self.reload_stiffness * engaged < self.bekker_modulus
+                     * depth**self.exponent) & (self.rut > 0.0)
+        # tangent stiffness of the contact patch: reload modulus times its area, or the
+        # virgin curve's W ~ h^(n + 1/2)
+        stiffness = np.where(on_reload, self._reload_patch * np.sqrt(np.maximum(engaged, 1e-3)),
+                             (self.exponent + 0.5) * static / depth)
+        resistance = self.damping + stiffness * dt
+        gain = resistance * (dt / mass)
+        rest = (mass / dt) * (vertical - self.vertical_speed) - self.state.normal_force
+        force = (static - resistance * vertical - gain * rest) / (1.0 + gain)
+        return np.maximum(force, 0.0)
+
+    def _imprint(self, bottom: np.ndarray, heading: np.ndarray, sinkage: np.ndarray,
+                 in_soil: np.ndarray) -> None:
+        """Imprint the ruts from each wheel's last imprint to its lowest point now."""
+        previous = self.imprinted if self.imprinted is not None else bottom
+        self.imprinted = bottom
+        if not np.any(in_soil):
+            return
+        travel = bottom[:, :2] - previous[:, :2]
+        distance = np.hypot(travel[:, 0], travel[:, 1])
+        moved = distance > 1e-6
+        angle = np.where(moved, np.arctan2(travel[:, 1], travel[:, 0]),
+                         np.arctan2(heading[:, 1], heading[:, 0]))
+        middle = 0.5 * (bottom + previous)
+        depth = np.where(in_soil, self.contact.plastic_depth(sinkage, self.rut), 0.0)
+        self.grid.imprint(middle[:, 0], middle[:, 1], angle, self.width, distance + GRID_CELL,
+                          depth)
 
     def apply(self) -> SoilState:
         """Compute the soil forces of this step, apply them and update the ruts.
@@ -125,67 +217,78 @@ class SoftSoilContact:
                                         physicsClientId=cid)
         # URDF link frame (the wheel centre) and the velocities of the wheel's centre of mass
         rows = np.array([s[4] + s[5] + s[6] + s[7] for s in states])
-        centre, velocity, spin = rows[:, :3], rows[:, 7:10], rows[:, 10:]
-        axle = rotate(rows[:, 3:7], self.local_axes)
+        n = len(rows)
+        centre, velocity = rows[:, :3], rows[:, 7:10]
+        axle = rotate_axes(rows[:, 3:7], self.axle_map)
+        # speeds of the centre and of the rim along the axle: one product for both
+        along_axle = np.einsum("nkj,nj->nk", rows[:, 7:13].reshape(n, 2, 3), axle)
+        lateral = along_axle[:, 0]
+        rim = self.radius * along_axle[:, 1]
         if self.flat:
-            surface = self.surface_height
+            # normal = up: heading = axle x up and the lowest rim point in closed form
             normal = self.up
-            # heading = axle x up; down = in-plane unit vector towards the ground
-            heading = normalize_rows(np.column_stack((axle[:, 1], -axle[:, 0],
-                                                      np.zeros(len(axle)))))
-            down = normalize_rows(axle[:, 2:3] * axle - normal)
+            horizontal = np.sqrt(np.maximum(1.0 - axle[:, 2] ** 2, 1e-12))
+            heading = self._flat_heading
+            heading[:, 0] = axle[:, 1] / horizontal
+            heading[:, 1] = -axle[:, 0] / horizontal
+            sinkage = self.surface_height - centre[:, 2] + self.radius * horizontal
+            forward = (velocity[:, 0] * axle[:, 1] - velocity[:, 1] * axle[:, 0]) / horizontal
+            vertical = velocity[:, 2]
         else:
             surface = self.relief.height_at(centre[:, 0], centre[:, 1])
             normal = self.relief.normal_at(centre[:, 0], centre[:, 1])
             heading = normalize_rows(cross_rows(axle, normal))
             down = normalize_rows(np.sum(normal * axle, axis=1, keepdims=True) * axle - normal)
-        sinkage = surface - (centre[:, 2] + self.radius * down[:, 2])
-        if np.any(sinkage > self.radius):
+            sinkage = surface - (centre[:, 2] + self.radius * down[:, 2])
+            forward = np.einsum("ij,ij->i", velocity, heading)
+            vertical = np.einsum("ij,ij->i", velocity, normal)
+        if (sinkage > self.radius).any():
             deep = self.names[int(np.argmax(sinkage - self.radius))]
             raise BoggedDownError(f"wheel {deep} sank deeper than its radius (bogged down)")
 
-        forward = np.einsum("ij,ij->i", velocity, heading)
-        lateral = np.einsum("ij,ij->i", velocity, axle)
-        vertical = np.einsum("ij,ij->i", velocity, normal)
-        rim = self.radius * np.einsum("ij,ij->i", spin, axle)
-        direction = np.where(np.abs(rim) >= np.abs(forward), np.sign(rim), np.sign(forward))
+        magnitude_rim, magnitude_forward = np.abs(rim), np.abs(forward)
+        direction = np.sign(np.where(magnitude_rim >= magnitude_forward, rim, forward))
         direction[direction == 0.0] = 1.0
-        reference = np.maximum(np.maximum(np.abs(rim), np.abs(forward)), SLIP_SPEED_FLOOR)
-        slip = np.clip(direction * (rim - forward) / reference, -0.95, 0.95)
-        slip_angle = np.arctan2(lateral, np.maximum(np.abs(forward), SLIP_SPEED_FLOOR))
+        reference = np.maximum(np.maximum(magnitude_rim, magnitude_forward), SLIP_SPEED_FLOOR)
+        kinematic_slip = np.clip(direction * (rim - forward) / reference, -0.95, 0.95)
+        kinematic_angle = np.arctan2(lateral, np.maximum(magnitude_forward, SLIP_SPEED_FLOOR))
+        # first-order relaxation over the distance rolled, integrated exactly
+        settled = np.exp(reference * self._relaxation_rate)
+        slip = kinematic_slip + (self.slip - kinematic_slip) * settled
+        slip_angle = kinematic_angle + (self.slip_angle - kinematic_angle) * settled
+        self.slip, self.slip_angle = slip, slip_angle
 
         self.steps += 1
-        update_grid = self.steps % GRID_UPDATE_STEPS == 0
+        update_grid = self.steps % self.update_steps == 0
         if update_grid:
             # the soil a wheel meets lies ahead of its centre
             ahead = centre + (direction * 0.5 * self.radius)[:, None] * heading
             self.rut = self.grid.rut_depth_at(ahead[:, 0], ahead[:, 1])
         forces = self.contact.forces(sinkage, slip, slip_angle, self.rut)
         in_soil = sinkage > 0.0
-        normal_force = np.where(
-            in_soil, np.maximum(forces.normal_force - self.damping * vertical, 0.0), 0.0)
+        normal_force = self._normal_force(sinkage, forces.normal_force, vertical) * in_soil
         drawbar_pull = direction * forces.drawbar_pull
         total = (normal_force[:, None] * normal + drawbar_pull[:, None] * heading
                  + forces.lateral_force[:, None] * axle)
-        torque = -(direction * forces.resisting_torque)[:, None] * axle
-        total_rows = total.tolist()
-        torque_rows = torque.tolist()
-        centre_rows = centre.tolist()
+        torque = (direction * -forces.resisting_torque)[:, None] * axle
+        total_rows, torque_rows, centre_rows = total.tolist(), torque.tolist(), centre.tolist()
+        body, world = self.body, pybullet.WORLD_FRAME
         for i, link in enumerate(self.links):
             if in_soil[i]:
-                pybullet.applyExternalForce(self.body, link, total_rows[i], centre_rows[i],
-                                            pybullet.WORLD_FRAME, physicsClientId=cid)
-                pybullet.applyExternalTorque(self.body, link, torque_rows[i],
-                                             pybullet.WORLD_FRAME, physicsClientId=cid)
+                pybullet.applyExternalForce(body, link, total_rows[i], centre_rows[i], world,
+                                            physicsClientId=cid)
+                pybullet.applyExternalTorque(body, link, torque_rows[i], world,
+                                             physicsClientId=cid)
 
-        if update_grid and np.any(in_soil):
-            # the rut it leaves lies behind
-            behind = centre - (direction * GRID_UPDATE_STEPS * GRID_CELL / 2.0)[:, None] * heading
-            depth = np.where(in_soil, self.contact.plastic_depth(sinkage, self.rut), 0.0)
-            self.grid.imprint(behind[:, 0], behind[:, 1],
-                              np.arctan2(heading[:, 1], heading[:, 0]), self.width,
-                              (GRID_UPDATE_STEPS + 1) * GRID_CELL, depth)
+        if update_grid:
+            if self.flat:
+                bottom = centre.copy()
+                bottom[:, 2] = self.surface_height - sinkage
+            else:
+                bottom = centre + self.radius[:, None] * down
+            self._imprint(bottom, heading, sinkage, in_soil)
 
+        self.vertical_speed = vertical
         state = self.state
         state.sinkage = np.maximum(sinkage, 0.0)
         state.slip = slip
@@ -194,4 +297,5 @@ class SoftSoilContact:
         state.drawbar_pull = drawbar_pull
         state.lateral_force = forces.lateral_force
         state.resisting_torque = forces.resisting_torque
+        state.force = total
         return state

@@ -1,7 +1,9 @@
 """A PyBullet world holding one rover design in one scenario.
 
-Each evaluation builds a fresh world in its own DIRECT-mode physics client, so results
-do not depend on what ran before in the same process.
+Each evaluation builds a fresh world, so results do not depend on what ran before in the
+same process. Connecting a DIRECT-mode physics client costs more than a short run's
+physics, so closed worlds hand their client, emptied by ``resetSimulation``, to the next
+world of the process.
 """
 
 from __future__ import annotations
@@ -10,6 +12,7 @@ import contextlib
 import math
 import os
 import tempfile
+import threading
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -24,6 +27,19 @@ from rot_ros.terrain import generators as relief_generators
 
 # Margin of terrain around the rover's wheels at the start [m].
 _TERRAIN_MARGIN = 0.6
+
+_idle_clients: list[BulletClient] = []
+_idle_lock = threading.Lock()
+
+
+def _take_client(gui: bool) -> BulletClient:
+    """An emptied DIRECT client of an earlier world, or a new client."""
+    if not gui:
+        with _idle_lock:
+            if _idle_clients:
+                return _idle_clients.pop()
+    with quiet():
+        return BulletClient(connection_mode=pybullet.GUI if gui else pybullet.DIRECT)
 
 
 @dataclass
@@ -102,8 +118,8 @@ class World:
                  *, gui: bool = False) -> None:
         self.scenario = scenario
         self.model = model
-        with quiet():
-            self.client = BulletClient(connection_mode=pybullet.GUI if gui else pybullet.DIRECT)
+        self.gui = gui
+        self.client = _take_client(gui)
         self.relief = build_relief(scenario, model, components)
         self.ground_body = -1
         self.obstacle_bodies: list[int] = []
@@ -270,9 +286,15 @@ class World:
                                     forces=[1.0e6] * len(h.passive_joints))
 
     def close(self) -> None:
-        """Disconnect the physics client."""
+        """Empty the physics client for the next world (a GUI client disconnects)."""
         client = getattr(self, "client", None)
-        if client is not None:
-            with contextlib.suppress(pybullet.error):
+        if client is None:
+            return
+        self.client = None
+        with contextlib.suppress(pybullet.error):
+            if self.gui:
                 client.disconnect()
-            self.client = None
+                return
+            client.resetSimulation()
+            with _idle_lock:
+                _idle_clients.append(client)
