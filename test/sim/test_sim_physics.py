@@ -122,3 +122,29 @@ def test_same_design_gives_identical_objectives_whatever_ran_before() -> None:
     evaluate("rocker_bogie", {}, "A")
     second = evaluate("exomars", {}, "E")
     assert first.objectives == second.objectives
+
+
+def test_soft_soil_objectives_converge_with_the_time_step() -> None:
+    shipped = load_scenario("C")
+    fine = dataclasses.replace(shipped, sim=dataclasses.replace(
+        shipped.sim, time_step=shipped.sim.time_step / 4, sample_every=4 * shipped.sim.sample_every))
+    coarse_result = evaluate("exomars", {}, shipped)
+    fine_result = evaluate("exomars", {}, fine)
+    assert coarse_result.status is Status.OK and fine_result.status is Status.OK
+    for name, tolerance in (("average_power", 0.12), ("accumulated_sinkage", 0.08)):
+        coarse, reference = coarse_result.objectives[name], fine_result.objectives[name]
+        assert abs(coarse - reference) <= tolerance * reference, (name, coarse, reference)
+
+
+def test_soft_soil_carries_the_rover_without_chatter() -> None:
+    scenario = load_scenario("C")
+    samples = []
+    model = get_concept("exomars").build({})
+    result = evaluate("exomars", {}, scenario, observer=samples.append)
+    assert result.status is Status.OK
+    weight = model.mass_kg * scenario.sim.gravity
+    steady = [s for s in samples if s.time > scenario.sim.settle_time + 3.0]
+    support = np.array([s.wheel_normal_forces.sum() for s in steady])
+    # the soil carries the weight, and its share does not jump from step to step
+    assert abs(support.mean() - weight) < 0.05 * weight
+    assert support.std() < 0.15 * weight
