@@ -5,6 +5,9 @@ physics step against one rigid-ground step of the same rover (same time step, sa
 run); wall time of all seven scenarios of one design. Targets from issue 3: C >= 100x
 real time, soft step <= 2x rigid step, seven scenarios <= 2 s.
 
+Wall-clock figures are what the targets name; on a machine shared with other work they
+stretch, so the same figures from the process's CPU time are printed beside them.
+
 Usage: ``python benchmarks/bench_sim.py [--json] [--repeat N]``.
 """
 
@@ -56,24 +59,32 @@ def main() -> None:
     parser.add_argument("--repeat", type=int, default=3)
     args = parser.parse_args()
     evaluate("exomars", {}, "C")  # warm caches (imports, scenario files)
-    c_runs = [evaluate("exomars", {}, "C") for _ in range(args.repeat)]
-    c_factor = statistics.median(r.sim_time_s / r.wall_time_s for r in c_runs)
+    c_factors, c_cpu_factors = [], []
+    for _ in range(args.repeat):
+        cpu = time.process_time()
+        result = evaluate("exomars", {}, "C")
+        cpu = time.process_time() - cpu
+        c_factors.append(result.sim_time_s / result.wall_time_s)
+        c_cpu_factors.append(result.sim_time_s / cpu)
     soft = statistics.median(step_cost_us(TerrainType.DEFORMABLE, 500) for _ in range(args.repeat))
     rigid = statistics.median(step_cost_us(TerrainType.RIGID, 500) for _ in range(args.repeat))
-    seven = []
+    seven, seven_cpu = [], []
     for _ in range(args.repeat):
-        started = time.perf_counter()
+        started, cpu = time.perf_counter(), time.process_time()
         for scenario_id in sorted(scenario_files()):
             evaluate("exomars", {}, scenario_id)
         seven.append(time.perf_counter() - started)
+        seven_cpu.append(time.process_time() - cpu)
     figures = {
-        "scenario_C_real_time_factor": round(c_factor, 1),
+        "scenario_C_real_time_factor": round(statistics.median(c_factors), 1),
+        "scenario_C_real_time_factor_cpu": round(statistics.median(c_cpu_factors), 1),
         "scenario_C_target": 100.0,
         "soft_step_us": round(soft, 1),
         "rigid_step_us": round(rigid, 1),
         "soft_over_rigid_step": round(soft / rigid, 2),
         "soft_over_rigid_target": 2.0,
         "seven_scenarios_wall_s": round(statistics.median(seven), 3),
+        "seven_scenarios_cpu_s": round(statistics.median(seven_cpu), 3),
         "seven_scenarios_target_s": 2.0,
     }
     figures["targets_met"] = {

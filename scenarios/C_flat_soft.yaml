@@ -10,5 +10,7 @@ terrain:
   soil: default
   relief: {generator: flat, length: 4.5, width: 2.6, cell: 0.05}
 drive: {speed: 0.15, duration: 10.0}
-sim: {time_step: 0.02, solver_iterations: 15, settle_time: 1.0, sample_every: 3}
+# No rigid contact here (the soil forces are applied, not solved): 10 solver iterations
+# give the same result as 15 for the joints' motors.
+sim: {time_step: 0.02, solver_iterations: 10, settle_time: 1.0, sample_every: 5}
 objectives: [average_power, accumulated_sinkage]

@@ -33,7 +33,7 @@ DAMPING_RATIO = 0.7
 # Soil grid cell [m], and simulated time [s] between two updates of the ruts; each
 # update imprints the stretch each wheel's lowest point covered since the last one.
 GRID_CELL = 0.02
-GRID_UPDATE_PERIOD = 0.1
+GRID_UPDATE_PERIOD = 0.2
 
 
 class BoggedDownError(RotError):
@@ -109,6 +109,7 @@ class SoftSoilContact:
         self.damping = self._damping(model, soil, gravity)
         self.axle_map = axis_rotation_map(self.local_axes)
         self._relaxation_rate = -self.time_step / RELAXATION_LENGTH
+        self._step_per_mass = self.time_step / self.vertical_mass
         self._reload_patch = (soil.reload_stiffness_Pa_m * self.width
                               * np.sqrt(2.0 * self.radius))
         self._flat_heading = np.zeros((len(self.links), 3))
@@ -170,8 +171,7 @@ class SoftSoilContact:
             static: Soil normal force at that sinkage [N].
             vertical: Vertical speed of each wheel centre along the normal [m/s].
         """
-        dt, mass = self.time_step, self.vertical_mass
-        depth = np.clip(sinkage, 1e-3, self.radius)
+        depth = np.minimum(np.maximum(sinkage, 1e-3), self.radius)
         engaged = depth - self.rut
         on_reload = (self.reload_stiffness * engaged < self.bekker_modulus
                      * depth**self.exponent) & (self.rut > 0.0)
@@ -179,10 +179,12 @@ class SoftSoilContact:
         # virgin curve's W ~ h^(n + 1/2)
         stiffness = np.where(on_reload, self._reload_patch * np.sqrt(np.maximum(engaged, 1e-3)),
                              (self.exponent + 0.5) * static / depth)
-        resistance = self.damping + stiffness * dt
-        gain = resistance * (dt / mass)
-        rest = (mass / dt) * (vertical - self.vertical_speed) - self.state.normal_force
-        force = (static - resistance * vertical - gain * rest) / (1.0 + gain)
+        resistance = self.damping + stiffness * self.time_step
+        # backward Euler: F = static - resistance v', with v' = v + dt (F + rest) / m and
+        # rest = m (v - v_previous) / dt - F_previous from the last step
+        step_per_mass = self._step_per_mass
+        predicted = 2.0 * vertical - self.vertical_speed - step_per_mass * self.state.normal_force
+        force = (static - resistance * predicted) / (1.0 + resistance * step_per_mass)
         return np.maximum(force, 0.0)
 
     def _imprint(self, bottom: np.ndarray, heading: np.ndarray, sinkage: np.ndarray,
@@ -221,7 +223,7 @@ class SoftSoilContact:
         centre, velocity = rows[:, :3], rows[:, 7:10]
         axle = rotate_axes(rows[:, 3:7], self.axle_map)
         # speeds of the centre and of the rim along the axle: one product for both
-        along_axle = np.einsum("nkj,nj->nk", rows[:, 7:13].reshape(n, 2, 3), axle)
+        along_axle = (rows[:, 7:13].reshape(n, 2, 3) @ axle[:, :, None]).reshape(n, 2)
         lateral = along_axle[:, 0]
         rim = self.radius * along_axle[:, 1]
         if self.flat:
@@ -247,10 +249,12 @@ class SoftSoilContact:
             raise BoggedDownError(f"wheel {deep} sank deeper than its radius (bogged down)")
 
         magnitude_rim, magnitude_forward = np.abs(rim), np.abs(forward)
-        direction = np.sign(np.where(magnitude_rim >= magnitude_forward, rim, forward))
-        direction[direction == 0.0] = 1.0
+        # the faster of rim and centre sets the sense of rolling (and the slip's reference)
+        faster = np.where(magnitude_rim >= magnitude_forward, rim, forward)
+        direction = np.where(faster >= 0.0, 1.0, -1.0)
         reference = np.maximum(np.maximum(magnitude_rim, magnitude_forward), SLIP_SPEED_FLOOR)
-        kinematic_slip = np.clip(direction * (rim - forward) / reference, -0.95, 0.95)
+        kinematic_slip = np.minimum(np.maximum(direction * (rim - forward) / reference, -0.95),
+                                    0.95)
         kinematic_angle = np.arctan2(lateral, np.maximum(magnitude_forward, SLIP_SPEED_FLOOR))
         # first-order relaxation over the distance rolled, integrated exactly
         settled = np.exp(reference * self._relaxation_rate)
@@ -268,17 +272,21 @@ class SoftSoilContact:
         in_soil = sinkage > 0.0
         normal_force = self._normal_force(sinkage, forces.normal_force, vertical) * in_soil
         drawbar_pull = direction * forces.drawbar_pull
-        total = (normal_force[:, None] * normal + drawbar_pull[:, None] * heading
-                 + forces.lateral_force[:, None] * axle)
+        # force = N normal + DP heading + F_y axle, torque = -T about the spin, per wheel
+        total = drawbar_pull[:, None] * heading
+        total += forces.lateral_force[:, None] * axle
+        if self.flat:
+            total[:, 2] += normal_force
+        else:
+            total += normal_force[:, None] * normal
         torque = (direction * -forces.resisting_torque)[:, None] * axle
-        total_rows, torque_rows, centre_rows = total.tolist(), torque.tolist(), centre.tolist()
         body, world = self.body, pybullet.WORLD_FRAME
-        for i, link in enumerate(self.links):
-            if in_soil[i]:
-                pybullet.applyExternalForce(body, link, total_rows[i], centre_rows[i], world,
-                                            physicsClientId=cid)
-                pybullet.applyExternalTorque(body, link, torque_rows[i], world,
-                                             physicsClientId=cid)
+        for link, force, point, moment, touching in zip(
+                self.links, total.tolist(), centre.tolist(), torque.tolist(), in_soil.tolist(),
+                strict=True):
+            if touching:  # positional arguments: keyword parsing costs per call
+                pybullet.applyExternalForce(body, link, force, point, world, cid)
+                pybullet.applyExternalTorque(body, link, moment, world, cid)
 
         if update_grid:
             if self.flat:

@@ -82,7 +82,9 @@ class SoilGrid:
         Returns:
             Depths [m], with the broadcast shape of x and y.
         """
-        x, y = np.broadcast_arrays(np.asarray(x, dtype=float), np.asarray(y, dtype=float))
+        x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
+        if x.shape != y.shape:  # np.broadcast_arrays costs more than the lookup itself
+            x, y = np.broadcast_arrays(x, y)
         points = np.stack((x.reshape(-1), y.reshape(-1)))
         # Positions in cells from the centre of cell [0, 0], per axis (x, y).
         position = points * self._inv_cell
@@ -121,10 +123,11 @@ class SoilGrid:
             length: Footprint length along the heading [m].
             depth: Plastic depth to leave [m]; values <= 0 leave the soil as it is.
         """
-        values = (x, y, heading, width, length, depth)
-        x, y, heading, width, length, depth = np.broadcast_arrays(
-            *(np.atleast_1d(np.asarray(value, dtype=float)) for value in values)
-        )
+        values = [np.atleast_1d(np.asarray(value, dtype=float))
+                  for value in (x, y, heading, width, length, depth)]
+        if len({value.shape for value in values}) > 1:  # the simulator passes equal shapes
+            values = np.broadcast_arrays(*values)
+        x, y, heading, width, length, depth = values
         half_diagonal = 0.5 * np.hypot(width, length)
         # Every footprint fits in a square window of this many cells around its centre.
         span = int(np.ceil(2.0 * half_diagonal.max() / self.cell)) + 2
