@@ -2,15 +2,19 @@
 VENV ?= .venv
 PY := $(VENV)/bin/python
 
-.PHONY: install test test-all lint demo bench clean
+.PHONY: install test-tools test test-all lint demo bench clean
 
 install:
 	@bash tools/install.sh
 
-test: install
+# Debian's chromium for the report page test
+test-tools:
+	@bash tools/install_chromium.sh
+
+test: install test-tools
 	$(PY) -m pytest -q -m "not slow" test
 
-test-all: install
+test-all: install test-tools
 	$(PY) -m pytest -q test
 
 lint: install

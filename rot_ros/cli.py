@@ -19,6 +19,7 @@ COMMAND_MODULES: tuple[str, ...] = (
     "rot_ros.commands.evaluate",
     "rot_ros.commands.rover",
     "rot_ros.commands.optimize",
+    "rot_ros.commands.report",
 )
 
 EXIT_USAGE = 2

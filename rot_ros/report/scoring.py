@@ -1,0 +1,247 @@
+"""Score a recorded run the way the optimizer did: normalised objectives, front, optimum.
+
+Every design whose results cover all the study's scenarios is scored with the optimizer's
+own functions (:mod:`rot_ros.optimize.normalisation`): raw values, nominal-normalised
+values (the penalty for failed scenarios), the aggregate and feasibility. The Pareto set,
+the hypervolume after each generation and the selected optimum
+(:func:`rot_ros.optimize.selection.selected_optimum`) follow the definitions of
+:class:`rot_ros.optimize.engine.Optimization`, so a report agrees with ``summary.json``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from rot_ros.optimize.engine import NOMINAL_ID
+from rot_ros.optimize.front import hypervolume, non_dominated
+from rot_ros.optimize.normalisation import (
+    PENALTY,
+    ObjectiveKey,
+    aggregate,
+    normalise,
+    scenario_failure,
+    scenario_violation,
+)
+from rot_ros.optimize.selection import selected_optimum
+from rot_ros.report.run import RecordedDesign, RunFileError, RunRecord
+
+
+@dataclass(frozen=True)
+class Scored:
+    """One design of the run with its objectives.
+
+    Attributes:
+        design: The recorded design.
+        raw: Objective id -> raw value, for the scenarios that ended ``ok``.
+        normalised: Objective id -> normalised value (penalty for failed scenarios).
+        aggregate: Weighted sum of squared normalised values.
+        violation: Constraint violation (0 when feasible).
+        failures: Scenario id -> why it failed.
+    """
+
+    design: RecordedDesign
+    raw: dict[str, float]
+    normalised: dict[str, float]
+    aggregate: float
+    violation: float
+    failures: dict[str, str]
+
+    @property
+    def design_id(self) -> str:
+        """The design's id."""
+        return self.design.design_id
+
+    @property
+    def generation(self) -> int:
+        """Generation that proposed the design."""
+        return self.design.generation
+
+    @property
+    def feasible(self) -> bool:
+        """True when every scenario ended ``ok`` with all its objectives."""
+        return self.violation == 0.0
+
+
+@dataclass(frozen=True)
+class GenerationPoint:
+    """State of the run after one generation.
+
+    Attributes:
+        generation: The generation.
+        best_normalised: Objective id -> best normalised value of any feasible design so far.
+        hypervolume: Hypervolume of the Pareto set so far.
+        pareto_size: Designs in the Pareto set so far.
+        designs: Scored designs of this generation.
+        feasible: Feasible designs of this generation.
+    """
+
+    generation: int
+    best_normalised: dict[str, float]
+    hypervolume: float
+    pareto_size: int
+    designs: int
+    feasible: int
+
+
+@dataclass
+class ScoredRun:
+    """A run scored like the optimizer scored it.
+
+    Attributes:
+        run: The recorded run.
+        keys: The study's objectives, scenario by scenario.
+        nominal: The nominal design.
+        designs: Every completely evaluated design, in order of proposal.
+        incomplete: Ids of designs that miss results of some scenario (an interrupted run).
+        pareto: Designs of the Pareto set, in order of proposal.
+        optimum: The selected optimum.
+        history: State after each generation, in order.
+        notes: Findings worth telling the reader (e.g. disagreements with the recording).
+    """
+
+    run: RunRecord
+    keys: tuple[ObjectiveKey, ...]
+    nominal: Scored
+    designs: list[Scored]
+    incomplete: list[str]
+    pareto: list[Scored]
+    optimum: Scored
+    history: list[GenerationPoint] = field(default_factory=list)
+    notes: list[str] = field(default_factory=list)
+
+    @property
+    def ids(self) -> list[str]:
+        """Objective ids, in study order."""
+        return [key.id for key in self.keys]
+
+    def matrix(self, designs: list[Scored], *, normalised: bool = True) -> np.ndarray:
+        """Objectives of some designs as a ``(designs, objectives)`` array (NaN if missing)."""
+        source = "normalised" if normalised else "raw"
+        return np.array([[getattr(d, source).get(k, np.nan) for k in self.ids]
+                         for d in designs], dtype=float).reshape(len(designs), len(self.ids))
+
+    def design(self, design_id: str) -> Scored:
+        """Look a scored design up by id.
+
+        Raises:
+            KeyError: No such design.
+        """
+        for scored in self.designs:
+            if scored.design_id == design_id:
+                return scored
+        raise KeyError(design_id)
+
+
+def score_run(run: RunRecord) -> ScoredRun:
+    """Score every design of a run, find its Pareto set, history and selected optimum.
+
+    Args:
+        run: The recorded run.
+
+    Returns:
+        The scored run.
+
+    Raises:
+        RunFileError: The nominal design is missing, incomplete or failed in a scenario.
+    """
+    study = run.study
+    keys = study.objectives
+    if NOMINAL_ID not in {d.design_id for d in run.designs}:
+        raise RunFileError(f"{run.path}: the run has no nominal design; nothing can be "
+                           f"normalised")
+    complete = [d for d in run.designs
+                if all((d.design_id, s.id) in run.results for s in study.scenarios)]
+    done = {d.design_id for d in complete}
+    incomplete = [d.design_id for d in run.designs if d.design_id not in done]
+    if NOMINAL_ID in incomplete:
+        raise RunFileError(f"{run.path}: the nominal design misses results; nothing can be "
+                           f"normalised")
+    nominal_raw = _nominal_values(run)
+    weights = study.aggregation.weights
+    scored = [_score(run, d, keys, nominal_raw, weights) for d in complete]
+    order = {d.design_id: number for number, d in enumerate(scored)}
+    pareto_mode = study.aggregation.method == "pareto"
+
+    def vector(d: Scored) -> list[float]:
+        return [d.normalised[k.id] for k in keys] if pareto_mode else [d.aggregate]
+
+    history: list[GenerationPoint] = []
+    front: list[Scored] = []
+    feasible_so_far: list[Scored] = []
+    for generation in sorted({d.generation for d in scored}):
+        batch = [d for d in scored if d.generation == generation]
+        feasible = [d for d in batch if d.feasible]
+        feasible_so_far += feasible
+        pool = front + feasible
+        if pool:
+            keep = non_dominated(np.array([vector(d) for d in pool]))
+            front = sorted((pool[i] for i in keep), key=lambda d: order[d.design_id])
+        best = {k.id: min(d.normalised[k.id] for d in feasible_so_far) for k in keys} \
+            if feasible_so_far else {}
+        values = np.array([[d.normalised[k.id] for k in keys] for d in front])
+        history.append(GenerationPoint(generation, best, hypervolume(values), len(front),
+                                       len(batch), len(feasible)))
+    nominal = scored[order[NOMINAL_ID]]
+    chosen = selected_optimum({"design_id": d.design_id, "aggregate": d.aggregate}
+                              for d in front)
+    optimum = nominal if chosen is None else next(
+        d for d in front if d.design_id == chosen["design_id"])
+    result = ScoredRun(run=run, keys=keys, nominal=nominal, designs=scored,
+                       incomplete=incomplete, pareto=front, optimum=optimum, history=history)
+    result.notes.extend(_compare_with_recorded(result))
+    return result
+
+
+def _nominal_values(run: RunRecord) -> dict[str, float]:
+    values = {}
+    for spec in run.study.scenarios:
+        result = run.results[(NOMINAL_ID, spec.id)].result
+        reason = scenario_failure(result, spec.objectives)
+        if reason:
+            raise RunFileError(f"{run.path}: the nominal design failed in scenario {spec.id} "
+                               f"({reason}); nothing can be normalised")
+        values.update((f"{spec.id}.{name}", float(result.objectives[name]))
+                      for name in spec.objectives)
+    return values
+
+
+def _score(run: RunRecord, design: RecordedDesign, keys: tuple[ObjectiveKey, ...],
+           nominal_raw: dict[str, float], weights: dict[str, float]) -> Scored:
+    raw: dict[str, float] = {}
+    normalised: dict[str, float] = {}
+    failures: dict[str, str] = {}
+    violation = 0.0
+    for spec in run.study.scenarios:
+        result = run.results[(design.design_id, spec.id)].result
+        reason = scenario_failure(result, spec.objectives)
+        if reason:
+            failures[spec.id] = reason
+            violation += scenario_violation(result)
+    for key in keys:
+        if key.scenario in failures:
+            normalised[key.id] = PENALTY
+            continue
+        value = float(run.results[(design.design_id, key.scenario)].result.objectives[key.name])
+        raw[key.id] = value
+        normalised[key.id] = normalise(value, nominal_raw[key.id], key.sense)
+    return Scored(design, raw, normalised, aggregate(normalised, weights), violation, failures)
+
+
+def _compare_with_recorded(scored: ScoredRun) -> list[str]:
+    """Check the recomputed history against the recorded generation summaries."""
+    recorded = {g.generation: g for g in scored.run.generations}
+    if not recorded:
+        return ["the run holds no generation summaries; the history is recomputed from the "
+                "designs and results"]
+    differing = [point.generation for point in scored.history
+                 if point.generation in recorded and not np.isclose(
+                     point.hypervolume, recorded[point.generation].hypervolume,
+                     rtol=1e-9, atol=1e-12)]
+    if differing:
+        return [f"the recomputed hypervolume differs from the recorded one in generation(s) "
+                f"{', '.join(map(str, differing))}"]
+    matched = sum(point.generation in recorded for point in scored.history)
+    return [f"the recomputed hypervolume equals the recorded one in all {matched} recorded "
+            f"generation(s)"]
