@@ -7,9 +7,9 @@ PY := $(VENV)/bin/python
 install:
 	@bash tools/install.sh
 
-# Debian's chromium for the report page test
+# Debian tools of the tests: chromium (report page), Xvfb (PyBullet window)
 test-tools:
-	@bash tools/install_chromium.sh
+	@bash tools/install_test_tools.sh
 
 test: install test-tools
 	$(PY) -m pytest -q -m "not slow" test

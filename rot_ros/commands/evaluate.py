@@ -13,6 +13,7 @@ from rot_ros.errors import ConfigError
 from rot_ros.rovers import get_concept
 from rot_ros.scenario.loader import load_scenario, scenario_files
 from rot_ros.sim.evaluate import evaluate
+from rot_ros.sim.world import check_display
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
@@ -65,6 +66,8 @@ def read_design(path: str) -> tuple[str | None, dict[str, float]]:
 
 def run(args: argparse.Namespace) -> int:
     """Run ``rot evaluate``."""
+    if args.gui:
+        check_display()
     rover = args.rover
     parameters: dict[str, float] = {}
     if args.design:

@@ -10,12 +10,13 @@ lifted clear off the table.
 
 from __future__ import annotations
 
+import contextlib
 import math
 from collections.abc import Callable
 
 import numpy as np
 
-from rot_ros.bullet import pybullet
+from rot_ros.bullet import pybullet, quiet
 from rot_ros.errors import SimulationDivergedError
 from rot_ros.rovers import RoverModel
 from rot_ros.scenario.model import Scenario, ScenarioKind, TerrainType, TiltSpec
@@ -180,13 +181,15 @@ def simulate(scenario: Scenario, model: RoverModel, components: ComponentsDB, *,
         BoggedDownError: A wheel sank deeper than its radius.
         RunCancelledError: ``should_stop`` returned True.
     """
-    if scenario.kind is ScenarioKind.TILT:
-        return _tilt_table(scenario, model, components, observer, should_stop, gui)
-    world = World(scenario, model, components, gui=gui)
-    try:
-        return _drive(world, observer, should_stop)
-    finally:
-        world.close()
+    # PyBullet's window thread prints to stdout while it lives: keep it off our output
+    with quiet() if gui else contextlib.nullcontext():
+        if scenario.kind is ScenarioKind.TILT:
+            return _tilt_table(scenario, model, components, observer, should_stop, gui)
+        world = World(scenario, model, components, gui=gui)
+        try:
+            return _drive(world, observer, should_stop)
+        finally:
+            world.close()
 
 
 def _soft_contact(world: World) -> SoftSoilContact | None:

@@ -9,6 +9,8 @@ world of the process.
 from __future__ import annotations
 
 import contextlib
+import ctypes
+import ctypes.util
 import math
 import os
 import tempfile
@@ -32,9 +34,37 @@ _idle_clients: list[BulletClient] = []
 _idle_lock = threading.Lock()
 
 
+def check_display() -> None:
+    """Make sure a PyBullet window can open: an X display that accepts a connection.
+
+    PyBullet's GUI ends the whole process when it cannot reach the X server, so this is
+    checked first, with libX11 itself.
+
+    Raises:
+        ConfigError: No ``DISPLAY``, no libX11, or the display refuses the connection.
+    """
+    display = os.environ.get("DISPLAY", "")
+    if not display:
+        raise ConfigError("--gui needs a display: DISPLAY is not set (run without --gui, "
+                          "or under X11 / xvfb-run)")
+    library = ctypes.util.find_library("X11")
+    if library is None:
+        raise ConfigError("--gui needs libX11, which is not installed")
+    x11 = ctypes.cdll.LoadLibrary(library)
+    x11.XOpenDisplay.restype = ctypes.c_void_p
+    x11.XOpenDisplay.argtypes = [ctypes.c_char_p]
+    connection = x11.XOpenDisplay(display.encode())
+    if not connection:
+        raise ConfigError(f"--gui cannot open the display {display!r}")
+    x11.XCloseDisplay.argtypes = [ctypes.c_void_p]
+    x11.XCloseDisplay(connection)
+
+
 def _take_client(gui: bool) -> BulletClient:
     """An emptied DIRECT client of an earlier world, or a new client."""
-    if not gui:
+    if gui:
+        check_display()
+    else:
         with _idle_lock:
             if _idle_clients:
                 return _idle_clients.pop()

@@ -57,7 +57,7 @@ def chromium_check(page: Path, profile: Path) -> dict:
 
 
 @pytest.mark.skipif(CHROMIUM is None, reason="Debian's chromium is not installed; run "
-                                              "tools/install_chromium.sh")
+                                              "tools/install_test_tools.sh")
 def test_report_renders_in_chromium_with_every_image(built_report, tmp_path: Path) -> None:
     report = built_report.report
     check = chromium_check(report.index, tmp_path / "profile")
@@ -67,7 +67,7 @@ def test_report_renders_in_chromium_with_every_image(built_report, tmp_path: Pat
 
 
 @pytest.mark.skipif(CHROMIUM is None, reason="Debian's chromium is not installed; run "
-                                              "tools/install_chromium.sh")
+                                              "tools/install_test_tools.sh")
 def test_chromium_check_sees_a_missing_image(built_report, tmp_path: Path) -> None:
     report = built_report.report
     page = tmp_path / "page.html"
