@@ -71,10 +71,9 @@ def network() -> Iterator[dict[str, str]]:
             subprocess.run(["ip", "netns", "del", name], capture_output=True, timeout=30)
 
 
-def test_a_study_runs_across_sim_hosts_in_their_own_network_namespaces(
-        network, tmp_path: Path, domain_id: int) -> None:
-    env = graph_environment(domain_id, network=True)
-    env["FASTDDS_BUILTIN_TRANSPORTS"] = "UDPv4"  # no shared memory between the "hosts"
+def run_optimizer(network: dict[str, str], tmp_path: Path, env: dict[str, str],
+                  discovery_timeout: float) -> tuple[int, Path, str]:
+    """Sim hosts and the optimizer in their namespaces; return (exit code, out, logs)."""
     study = write_study(tmp_path / "hosts.yaml", list(HOSTS), population=4, generations=1,
                         seed=3)
     out = tmp_path / "out"
@@ -86,14 +85,33 @@ def test_a_study_runs_across_sim_hosts_in_their_own_network_namespaces(
         optimizer = group.start("optimizer", ["ip", "netns", "exec", network["opt"],
                                               *node_command("rot_ros.optimizer_node", {
                                                   "study": str(study), "out": str(out),
-                                                  "discovery_timeout_s": 60.0})])
+                                                  "discovery_timeout_s": discovery_timeout})])
         optimizer.popen.wait(timeout=300)
-        assert optimizer.returncode == 0, log_text(optimizer.log_path) + "".join(
-            log_text(p.log_path) for p in group.processes)
     finally:
         group.close()
+    logs = "".join(log_text(p.log_path) for p in group.processes)
+    return optimizer.returncode, out, logs
+
+
+def test_a_study_runs_across_sim_hosts_in_their_own_network_namespaces(
+        network, tmp_path: Path, domain_id: int) -> None:
+    env = graph_environment(domain_id, network=True)
+    env["FASTDDS_BUILTIN_TRANSPORTS"] = "UDPv4"  # no shared memory between the "hosts"
+    code, out, logs = run_optimizer(network, tmp_path, env, 60.0)
+    assert code == 0, logs
     summary = json.loads((out / "summary.json").read_text())
     assert summary["done"]
     assert summary["evaluations"] == (1 + 4) * len(HOSTS)
     assert summary["workers"] == len(HOSTS)
     assert summary["pareto"]
+
+
+def test_hosts_do_not_find_each_other_with_localhost_only_discovery(
+        network, tmp_path: Path, domain_id: int) -> None:
+    env = graph_environment(domain_id, network=False)
+    env["FASTDDS_BUILTIN_TRANSPORTS"] = "UDPv4"
+    code, out, logs = run_optimizer(network, tmp_path, env, 6.0)
+    assert code != 0
+    assert "no worker" in logs or "waiting for workers" in logs, logs
+    assert not (out / "summary.json").is_file() or not json.loads(
+        (out / "summary.json").read_text()).get("done")
