@@ -47,16 +47,15 @@ from typing import Any
 
 import numpy as np
 
-from rot_ros.errors import ConfigError, RotError
+from rot_ros.errors import ConfigError
 from rot_ros.optimize.algorithms import build_algorithm
 from rot_ros.optimize.design_space import ConceptTable, resolve_design_space
 from rot_ros.optimize.front import HV_REFERENCE, hypervolume, non_dominated
 from rot_ros.optimize.normalisation import (
     PENALTY,
-    aggregate,
-    normalise,
-    scenario_failure,
-    scenario_violation,
+    Scores,
+    nominal_values,
+    score_design,
 )
 from rot_ros.optimize.study import Study
 from rot_ros.sim.result import EvaluationResult, Status
@@ -123,29 +122,14 @@ class GenerationSummary:
 
 
 @dataclass(frozen=True)
-class ScoredDesign:
-    """A told design with its objectives.
+class ScoredDesign(Scores):
+    """A told design with its scores.
 
     Attributes:
         candidate: The design.
-        raw: Objective id -> raw value, for the scenarios that ended ``ok``.
-        normalised: Objective id -> normalised value (penalty for failed scenarios).
-        aggregate: Weighted sum of squared normalised values.
-        violation: Constraint violation (0 when feasible).
-        failures: Scenario id -> why it failed.
     """
 
     candidate: Candidate
-    raw: dict[str, float]
-    normalised: dict[str, float]
-    aggregate: float
-    violation: float
-    failures: dict[str, str]
-
-    @property
-    def feasible(self) -> bool:
-        """True when every scenario ended ``ok`` with all its objectives."""
-        return self.violation == 0.0
 
     def to_dict(self) -> dict:
         """Return a JSON-ready dict."""
@@ -329,7 +313,9 @@ class Optimization:
             raise ValueError(f"generation {self._generation} misses {len(missing)} result(s), "
                              f"e.g. {missing[0]}")
         if self._generation == 0:
-            self._nominal_raw = self._nominal_values()
+            self._nominal_raw = nominal_values(
+                self.study.scenarios,
+                {spec.id: self._results[(NOMINAL_ID, spec.id)] for spec in self.study.scenarios})
         scored = [self._score(c) for c in self._waiting]
         if self._generation > 0:
             self._tell_algorithm(scored)
@@ -516,41 +502,12 @@ class Optimization:
 
     # -- internals -----------------------------------------------------------------------
 
-    def _nominal_values(self) -> dict[str, float]:
-        """Raw objectives of the nominal design, which must have succeeded everywhere."""
-        values = {}
-        for spec in self.study.scenarios:
-            result = self._results[(NOMINAL_ID, spec.id)]
-            reason = scenario_failure(result, spec.objectives)
-            if reason:
-                raise RotError(f"the nominal design failed in scenario {spec.id} ({reason}); "
-                               f"every objective is normalised by the nominal's, so it must "
-                               f"succeed in every scenario")
-            values.update((f"{spec.id}.{name}", float(result.objectives[name]))
-                          for name in spec.objectives)
-        return values
-
     def _score(self, candidate: Candidate) -> ScoredDesign:
-        raw: dict[str, float] = {}
-        normalised: dict[str, float] = {}
-        failures: dict[str, str] = {}
-        violation = 0.0
-        for spec in self.study.scenarios:
-            result = self._results[(candidate.design_id, spec.id)]
-            reason = scenario_failure(result, spec.objectives)
-            if reason:
-                failures[spec.id] = reason
-                violation += scenario_violation(result)
-        for key in self._keys:
-            if key.scenario in failures:
-                normalised[key.id] = PENALTY
-                continue
-            value = float(self._results[(candidate.design_id, key.scenario)].objectives[key.name])
-            raw[key.id] = value
-            normalised[key.id] = normalise(value, self._nominal_raw[key.id], key.sense)
-        return ScoredDesign(candidate, raw, normalised,
-                            aggregate(normalised, self.study.aggregation.weights), violation,
-                            failures)
+        results = {spec.id: self._results[(candidate.design_id, spec.id)]
+                   for spec in self.study.scenarios}
+        scores = score_design(self.study.scenarios, self._keys, results, self._nominal_raw,
+                              self.study.aggregation.weights)
+        return ScoredDesign(candidate=candidate, **vars(scores))
 
     def _objective_vector(self, design: ScoredDesign) -> list[float]:
         """What the algorithm minimizes for a design."""

@@ -34,11 +34,16 @@ Conventions (the whole optimizer relies on them):
 from __future__ import annotations
 
 import math
-from collections.abc import Iterable, Mapping
+from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
+from rot_ros.errors import RotError
 from rot_ros.objectives.definitions import OBJECTIVES, Sense
 from rot_ros.sim.result import EvaluationResult, Status
+
+if TYPE_CHECKING:  # the study module imports this one
+    from rot_ros.optimize.study import ScenarioSpec
 
 NORMALISED_MAX = 10.0
 """Upper clip of a normalised objective: ten times worse than the nominal."""
@@ -149,3 +154,92 @@ def scenario_violation(result: EvaluationResult) -> float:
     reported = result.metrics.get(VIOLATION_METRIC, 0.0)
     extra = reported if math.isfinite(reported) and reported > 0.0 else 0.0
     return FAILED_SCENARIO_VIOLATION + extra
+
+
+class NominalFailedError(RotError):
+    """The nominal design failed in a scenario: nothing can be normalised by it."""
+
+
+@dataclass(frozen=True)
+class Scores:
+    """How one design scored over a study's scenarios.
+
+    Attributes:
+        raw: Objective id -> raw value, for the scenarios that ended ``ok``.
+        normalised: Objective id -> normalised value (penalty for failed scenarios).
+        aggregate: Weighted sum of squared normalised values.
+        violation: Constraint violation (0 when feasible).
+        failures: Scenario id -> why it failed.
+    """
+
+    raw: dict[str, float]
+    normalised: dict[str, float]
+    aggregate: float
+    violation: float
+    failures: dict[str, str]
+
+    @property
+    def feasible(self) -> bool:
+        """True when every scenario ended ``ok`` with all its objectives."""
+        return self.violation == 0.0
+
+
+def nominal_values(scenarios: Sequence[ScenarioSpec],
+                   results: Mapping[str, EvaluationResult]) -> dict[str, float]:
+    """Raw objectives of the nominal design, which must have succeeded everywhere.
+
+    Args:
+        scenarios: The study's scenarios and the objectives each yields.
+        results: Scenario id -> the nominal's result there.
+
+    Returns:
+        Objective id -> the nominal's raw value.
+
+    Raises:
+        NominalFailedError: The nominal failed in a scenario.
+    """
+    values = {}
+    for spec in scenarios:
+        reason = scenario_failure(results[spec.id], spec.objectives)
+        if reason:
+            raise NominalFailedError(
+                f"the nominal design failed in scenario {spec.id} ({reason}); every "
+                f"objective is normalised by the nominal's, so it must succeed in every "
+                f"scenario")
+        values.update((f"{spec.id}.{name}", float(results[spec.id].objectives[name]))
+                      for name in spec.objectives)
+    return values
+
+
+def score_design(scenarios: Sequence[ScenarioSpec], keys: Sequence[ObjectiveKey],
+                 results: Mapping[str, EvaluationResult], nominal: Mapping[str, float],
+                 weights: Mapping[str, float]) -> Scores:
+    """Score one design from its result in every scenario.
+
+    Args:
+        scenarios: The study's scenarios.
+        keys: The study's objectives.
+        results: Scenario id -> the design's result there.
+        nominal: Objective id -> the nominal's raw value (:func:`nominal_values`).
+        weights: Objective id -> aggregation weight.
+
+    Returns:
+        The design's scores.
+    """
+    raw: dict[str, float] = {}
+    normalised: dict[str, float] = {}
+    failures: dict[str, str] = {}
+    violation = 0.0
+    for spec in scenarios:
+        reason = scenario_failure(results[spec.id], spec.objectives)
+        if reason:
+            failures[spec.id] = reason
+            violation += scenario_violation(results[spec.id])
+    for key in keys:
+        if key.scenario in failures:
+            normalised[key.id] = PENALTY
+            continue
+        value = float(results[key.scenario].objectives[key.name])
+        raw[key.id] = value
+        normalised[key.id] = normalise(value, nominal[key.id], key.sense)
+    return Scores(raw, normalised, aggregate(normalised, weights), violation, failures)

@@ -17,36 +17,26 @@ import numpy as np
 from rot_ros.optimize.engine import NOMINAL_ID
 from rot_ros.optimize.front import hypervolume, non_dominated
 from rot_ros.optimize.normalisation import (
-    PENALTY,
+    NominalFailedError,
     ObjectiveKey,
-    aggregate,
-    normalise,
-    scenario_failure,
-    scenario_violation,
+    Scores,
+    nominal_values,
+    score_design,
 )
 from rot_ros.optimize.selection import selected_optimum
 from rot_ros.report.run import RecordedDesign, RunFileError, RunRecord
+from rot_ros.sim.result import EvaluationResult
 
 
 @dataclass(frozen=True)
-class Scored:
-    """One design of the run with its objectives.
+class Scored(Scores):
+    """One design of the run with its scores.
 
     Attributes:
         design: The recorded design.
-        raw: Objective id -> raw value, for the scenarios that ended ``ok``.
-        normalised: Objective id -> normalised value (penalty for failed scenarios).
-        aggregate: Weighted sum of squared normalised values.
-        violation: Constraint violation (0 when feasible).
-        failures: Scenario id -> why it failed.
     """
 
     design: RecordedDesign
-    raw: dict[str, float]
-    normalised: dict[str, float]
-    aggregate: float
-    violation: float
-    failures: dict[str, str]
 
     @property
     def design_id(self) -> str:
@@ -57,11 +47,6 @@ class Scored:
     def generation(self) -> int:
         """Generation that proposed the design."""
         return self.design.generation
-
-    @property
-    def feasible(self) -> bool:
-        """True when every scenario ended ``ok`` with all its objectives."""
-        return self.violation == 0.0
 
 
 @dataclass(frozen=True)
@@ -158,9 +143,13 @@ def score_run(run: RunRecord) -> ScoredRun:
     if NOMINAL_ID in incomplete:
         raise RunFileError(f"{run.path}: the nominal design misses results; nothing can be "
                            f"normalised")
-    nominal_raw = _nominal_values(run)
-    weights = study.aggregation.weights
-    scored = [_score(run, d, keys, nominal_raw, weights) for d in complete]
+    try:
+        nominal_raw = nominal_values(study.scenarios, _results_of(run, NOMINAL_ID))
+    except NominalFailedError as error:
+        raise RunFileError(f"{run.path}: {error}") from None
+    scored = [Scored(design=d, **vars(score_design(
+        study.scenarios, keys, _results_of(run, d.design_id), nominal_raw,
+        study.aggregation.weights))) for d in complete]
     order = {d.design_id: number for number, d in enumerate(scored)}
     pareto_mode = study.aggregation.method == "pareto"
 
@@ -194,39 +183,9 @@ def score_run(run: RunRecord) -> ScoredRun:
     return result
 
 
-def _nominal_values(run: RunRecord) -> dict[str, float]:
-    values = {}
-    for spec in run.study.scenarios:
-        result = run.results[(NOMINAL_ID, spec.id)].result
-        reason = scenario_failure(result, spec.objectives)
-        if reason:
-            raise RunFileError(f"{run.path}: the nominal design failed in scenario {spec.id} "
-                               f"({reason}); nothing can be normalised")
-        values.update((f"{spec.id}.{name}", float(result.objectives[name]))
-                      for name in spec.objectives)
-    return values
-
-
-def _score(run: RunRecord, design: RecordedDesign, keys: tuple[ObjectiveKey, ...],
-           nominal_raw: dict[str, float], weights: dict[str, float]) -> Scored:
-    raw: dict[str, float] = {}
-    normalised: dict[str, float] = {}
-    failures: dict[str, str] = {}
-    violation = 0.0
-    for spec in run.study.scenarios:
-        result = run.results[(design.design_id, spec.id)].result
-        reason = scenario_failure(result, spec.objectives)
-        if reason:
-            failures[spec.id] = reason
-            violation += scenario_violation(result)
-    for key in keys:
-        if key.scenario in failures:
-            normalised[key.id] = PENALTY
-            continue
-        value = float(run.results[(design.design_id, key.scenario)].result.objectives[key.name])
-        raw[key.id] = value
-        normalised[key.id] = normalise(value, nominal_raw[key.id], key.sense)
-    return Scored(design, raw, normalised, aggregate(normalised, weights), violation, failures)
+def _results_of(run: RunRecord, design_id: str) -> dict[str, EvaluationResult]:
+    """Scenario id -> the recorded result of one design."""
+    return {spec.id: run.results[(design_id, spec.id)].result for spec in run.study.scenarios}
 
 
 def _compare_with_recorded(scored: ScoredRun) -> list[str]:
