@@ -121,6 +121,7 @@ class SoftSoilContact:
         self.surface_height = np.full(n, float(relief.heights.flat[0]))
         self.up = np.tile([0.0, 0.0, 1.0], (n, 1))
         self.rut = np.zeros(n)
+        self.in_rut = False
         self.slip = np.zeros(n)
         self.slip_angle = np.zeros(n)
         self.vertical_speed = np.zeros(n)
@@ -172,13 +173,16 @@ class SoftSoilContact:
             vertical: Vertical speed of each wheel centre along the normal [m/s].
         """
         depth = np.minimum(np.maximum(sinkage, 1e-3), self.radius)
-        engaged = depth - self.rut
-        on_reload = (self.reload_stiffness * engaged < self.bekker_modulus
-                     * depth**self.exponent) & (self.rut > 0.0)
-        # tangent stiffness of the contact patch: reload modulus times its area, or the
-        # virgin curve's W ~ h^(n + 1/2)
-        stiffness = np.where(on_reload, self._reload_patch * np.sqrt(np.maximum(engaged, 1e-3)),
-                             (self.exponent + 0.5) * static / depth)
+        # tangent stiffness of the contact patch: the virgin curve's W ~ h^(n + 1/2), or in
+        # a rut, while on its reload line, the reload modulus times the patch's area
+        stiffness = (self.exponent + 0.5) * static / depth
+        if self.in_rut:
+            engaged = depth - self.rut
+            on_reload = (self.reload_stiffness * engaged < self.bekker_modulus
+                         * depth**self.exponent) & (self.rut > 0.0)
+            stiffness = np.where(on_reload,
+                                 self._reload_patch * np.sqrt(np.maximum(engaged, 1e-3)),
+                                 stiffness)
         resistance = self.damping + stiffness * self.time_step
         # backward Euler: F = static - resistance v', with v' = v + dt (F + rest) / m and
         # rest = m (v - v_previous) / dt - F_previous from the last step
@@ -231,10 +235,10 @@ class SoftSoilContact:
             normal = self.up
             horizontal = np.sqrt(np.maximum(1.0 - axle[:, 2] ** 2, 1e-12))
             heading = self._flat_heading
-            heading[:, 0] = axle[:, 1] / horizontal
-            heading[:, 1] = -axle[:, 0] / horizontal
+            np.divide(axle[:, 1], horizontal, out=heading[:, 0])
+            np.divide(axle[:, 0], -horizontal, out=heading[:, 1])
             sinkage = self.surface_height - centre[:, 2] + self.radius * horizontal
-            forward = (velocity[:, 0] * axle[:, 1] - velocity[:, 1] * axle[:, 0]) / horizontal
+            forward = velocity[:, 0] * heading[:, 0] + velocity[:, 1] * heading[:, 1]
             vertical = velocity[:, 2]
         else:
             surface = self.relief.height_at(centre[:, 0], centre[:, 1])
@@ -268,6 +272,7 @@ class SoftSoilContact:
             # the soil a wheel meets lies ahead of its centre
             ahead = centre + (direction * 0.5 * self.radius)[:, None] * heading
             self.rut = self.grid.rut_depth_at(ahead[:, 0], ahead[:, 1])
+            self.in_rut = bool(self.rut.any())
         forces = self.contact.forces(sinkage, slip, slip_angle, self.rut)
         in_soil = sinkage > 0.0
         normal_force = self._normal_force(sinkage, forces.normal_force, vertical) * in_soil
