@@ -46,7 +46,7 @@ def render_sample(scenario: Scenario, model: RoverModel, sample: Sample, path: P
     """
     import matplotlib.image
 
-    world = World(scenario, model, default_components())
+    world = World(scenario, model, default_components(), visuals=True)
     try:
         p = world.client
         ground = world.ground_body

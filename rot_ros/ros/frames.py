@@ -17,6 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from rot_ros.errors import ConfigError
+from rot_ros.rovers.merge import merge_fixed_links
 from rot_ros.rovers.urdf import Joint, Pose, Robot, parse_urdf
 
 MOVING_JOINT_TYPES = ("revolute", "continuous", "prismatic")
@@ -106,11 +107,15 @@ class FrameTree:
         if len(self.joints) != len(robot.joints):
             raise ConfigError(f"URDF of {robot.name!r}: joints do not form one tree")
         index = {joint.name: i for i, joint in enumerate(self.joints)}
-        self._merged_order = [index[j.name] for j in self._merged_depth_first(robot, self.root)]
+        # the simulator loads the robot with its fixed links merged (rot_ros.rovers.merge):
+        # PyBullet numbers those joints depth first, and the base's centre of mass is that of
+        # the merged root
+        merged = merge_fixed_links(robot)
+        self._merged_order = [index[j.name] for j in self._depth_first(merged, self.root)]
         self._origins = [_pose(j.origin) for j in self.joints]
         self._axes = [np.asarray(j.axis, dtype=float) / np.linalg.norm(j.axis)
                       for j in self.joints]
-        inertial = robot.link(self.root).inertial
+        inertial = merged.link(self.root).inertial
         offset = _pose(inertial.origin) if inertial is not None else (
             np.zeros(3), np.array([0.0, 0.0, 0.0, 1.0]))
         # PyBullet reports the base pose at the base's centre of mass; the root link frame
@@ -133,22 +138,6 @@ class FrameTree:
             if joint.parent == link:
                 order.append(joint)
                 order.extend(FrameTree._depth_first(robot, joint.child))
-        return order
-
-    @staticmethod
-    def _merged_depth_first(robot: Robot, link: str) -> list[Joint]:
-        """Moving joints in the order PyBullet numbers them after merging fixed links."""
-        queue = [j for j in robot.joints if j.parent == link]
-        position = 0
-        while position < len(queue):  # merged children hand their children over, in turn
-            if queue[position].type not in MOVING_JOINT_TYPES:
-                queue.extend(j for j in robot.joints if j.parent == queue[position].child)
-            position += 1
-        order: list[Joint] = []
-        for joint in queue:
-            if joint.type in MOVING_JOINT_TYPES:
-                order.append(joint)
-                order.extend(FrameTree._merged_depth_first(robot, joint.child))
         return order
 
     @property

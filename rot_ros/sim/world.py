@@ -4,6 +4,13 @@ Each evaluation builds a fresh world, so results do not depend on what ran befor
 same process. Connecting a DIRECT-mode physics client costs more than a short run's
 physics, so closed worlds hand their client, emptied by ``resetSimulation``, to the next
 world of the process.
+
+PyBullet's ``loadURDF`` keeps memory on every load: it leaks in its own merging of fixed
+links, and it keeps a file cache keyed by path (and visual data even in DIRECT mode) that
+only a disconnect frees. So worlds load a URDF whose fixed links are already merged
+(:func:`rot_ros.rovers.merge.merge_fixed_links`), without visual elements unless they are
+shown or rendered, and a client is disconnected after :data:`WORLDS_PER_CLIENT` worlds: a
+long-running sim node stays flat.
 """
 
 from __future__ import annotations
@@ -11,6 +18,7 @@ from __future__ import annotations
 import contextlib
 import ctypes
 import ctypes.util
+import dataclasses
 import math
 import os
 import tempfile
@@ -22,6 +30,7 @@ import numpy as np
 from rot_ros.bullet import BulletClient, pybullet, quiet
 from rot_ros.errors import ConfigError
 from rot_ros.rovers import RoverModel
+from rot_ros.rovers.merge import merge_fixed_links
 from rot_ros.rovers.urdf import parse_urdf
 from rot_ros.scenario.model import ObstacleSpec, Scenario, TerrainType
 from rot_ros.terrain import ComponentsDB, Obstacle, Relief, make_rock
@@ -30,8 +39,12 @@ from rot_ros.terrain import generators as relief_generators
 # Margin of terrain around the rover's wheels at the start [m].
 _TERRAIN_MARGIN = 0.6
 
+WORLDS_PER_CLIENT = 25
+"""Worlds a physics client serves before it is disconnected (see the module docstring)."""
+
 _idle_clients: list[BulletClient] = []
 _idle_lock = threading.Lock()
+_worlds_served: dict[int, int] = {}
 
 
 def check_display() -> None:
@@ -58,6 +71,15 @@ def check_display() -> None:
         raise ConfigError(f"--gui cannot open the display {display!r}")
     x11.XCloseDisplay.argtypes = [ctypes.c_void_p]
     x11.XCloseDisplay(connection)
+
+
+def physics_urdf(urdf: str, *, visuals: bool) -> str:
+    """The URDF PyBullet loads: fixed links merged, visual elements only when wanted."""
+    robot = merge_fixed_links(parse_urdf(urdf))
+    if not visuals:
+        robot = dataclasses.replace(robot, links=tuple(
+            dataclasses.replace(link, visuals=()) for link in robot.links))
+    return robot.to_xml()
 
 
 def _take_client(gui: bool) -> BulletClient:
@@ -142,13 +164,15 @@ class World:
         model: The candidate rover.
         components: Terrain components database.
         gui: Open a PyBullet window (needs a display) instead of DIRECT mode.
+        visuals: Load the rover's visual shapes (for a camera image); a window has them.
     """
 
     def __init__(self, scenario: Scenario, model: RoverModel, components: ComponentsDB,
-                 *, gui: bool = False) -> None:
+                 *, gui: bool = False, visuals: bool = False) -> None:
         self.scenario = scenario
         self.model = model
         self.gui = gui
+        self.visuals = visuals or gui
         self.client = _take_client(gui)
         self.relief = build_relief(scenario, model, components)
         self.ground_body = -1
@@ -199,13 +223,12 @@ class World:
         fd, path = tempfile.mkstemp(suffix=".urdf", prefix="rot_rover_")
         try:
             with os.fdopen(fd, "w", encoding="utf-8") as handle:
-                handle.write(model.urdf)
+                handle.write(physics_urdf(model.urdf, visuals=self.visuals))
             # merged fixed links and implicit cylinders make the step several times cheaper
             with quiet():
                 body = p.loadURDF(path, basePosition=(0.0, 0.0, ground + model.base_height_m),
                                   flags=pybullet.URDF_USE_INERTIA_FROM_FILE
-                                  | pybullet.URDF_USE_IMPLICIT_CYLINDER
-                                  | pybullet.URDF_MERGE_FIXED_LINKS)
+                                  | pybullet.URDF_USE_IMPLICIT_CYLINDER)
         finally:
             os.unlink(path)
         link_index = {p.getBodyInfo(body)[0].decode(): -1}
@@ -322,9 +345,11 @@ class World:
             return
         self.client = None
         with contextlib.suppress(pybullet.error):
-            if self.gui:
+            served = _worlds_served.pop(id(client), 0) + 1
+            if self.gui or served >= WORLDS_PER_CLIENT:
                 client.disconnect()
                 return
             client.resetSimulation()
             with _idle_lock:
+                _worlds_served[id(client)] = served
                 _idle_clients.append(client)

@@ -8,10 +8,7 @@ import pytest
 
 from rot_ros.ros.frames import FrameTree, quaternion_from_rpy, quaternion_multiply, rotate_vector
 from rot_ros.rovers import get_concept
-
-FLAGS = {"every joint": pybullet.URDF_USE_INERTIA_FROM_FILE,
-         "fixed links merged": pybullet.URDF_USE_INERTIA_FROM_FILE
-         | pybullet.URDF_MERGE_FIXED_LINKS}
+from rot_ros.sim.world import physics_urdf
 
 
 @pytest.mark.parametrize("rpy", [(0.3, 0.0, 0.0), (0.0, -0.7, 0.0), (0.1, 0.2, 0.3),
@@ -30,17 +27,20 @@ def test_quaternion_product_composes_rotations() -> None:
 
 
 @pytest.mark.parametrize("concept", ["exomars", "rocker_bogie"])
-@pytest.mark.parametrize("mode", list(FLAGS))
-def test_link_poses_match_pybullet(concept: str, mode: str, tmp_path) -> None:
+def test_link_poses_match_pybullet(concept: str, tmp_path) -> None:
+    """Frames from the full URDF, against the body the simulator loads (fixed links merged)."""
     model = get_concept(concept).build({})
     tree = FrameTree(model.urdf)
-    urdf = model.write_urdf(tmp_path / "rover.urdf")
+    urdf = tmp_path / "rover.urdf"
+    urdf.write_text(physics_urdf(model.urdf, visuals=False))
     client = pybullet.connect(pybullet.DIRECT)
     try:
         body = pybullet.loadURDF(str(urdf), basePosition=(0.4, -0.2, 0.7),
                                  baseOrientation=pybullet.getQuaternionFromEuler((0.1, -0.2,
                                                                                   0.6)),
-                                 flags=FLAGS[mode], physicsClientId=client)
+                                 flags=pybullet.URDF_USE_INERTIA_FROM_FILE
+                                 | pybullet.URDF_USE_IMPLICIT_CYLINDER,
+                                 physicsClientId=client)
         count = pybullet.getNumJoints(body, physicsClientId=client)
         positions = np.random.default_rng(7).uniform(-0.6, 0.6, count)
         for joint, q in enumerate(positions):

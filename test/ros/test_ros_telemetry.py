@@ -19,6 +19,8 @@ from rot_ros.ros.frames import FrameTree, quaternion_multiply, rotate_vector
 from rot_ros.ros.markers import coarsened, rut_grid_marker, terrain_marker
 from rot_ros.ros.telemetry import RoverTelemetry
 from rot_ros.rovers import get_concept
+from rot_ros.rovers.merge import merge_fixed_links
+from rot_ros.rovers.urdf import parse_urdf
 from rot_ros.scenario.loader import load_scenario
 from rot_ros.sim.evaluate import default_components, evaluate
 from rot_ros.sim.world import build_relief
@@ -91,11 +93,18 @@ def test_decimated_to_the_telemetry_rate(run) -> None:
 
 
 def test_odometry_is_the_base_pose_and_body_frame_twist(run) -> None:
+    # PyBullet's base position is the centre of mass of the body the simulator loads (the
+    # root with its fixed links merged): the base_link frame lies that far back from it
+    centre_of_mass = np.array(merge_fixed_links(parse_urdf(run["model"].urdf)).link(
+        "base_link").inertial.origin.xyz)
+    assert np.linalg.norm(centre_of_mass) > 1e-3  # the fixed frames below the body weigh
     for msg, sample in zip(run["received"]["odom"], run["published"], strict=True):
         assert msg.header.frame_id == "odom" and msg.child_frame_id == "base_link"
         p, q = msg.pose.pose.position, msg.pose.pose.orientation
-        assert [p.x, p.y, p.z] == pytest.approx(sample.base_position.tolist(), abs=1e-9)
         orientation = np.array([q.x, q.y, q.z, q.w])
+        expected = sample.base_position - rotate_vector(sample.base_orientation, centre_of_mass)
+        assert [p.x, p.y, p.z] == pytest.approx(expected.tolist(), abs=1e-9)
+        assert abs(abs(float(orientation @ sample.base_orientation)) - 1.0) < 1e-9
         v = msg.twist.twist.linear
         # the body-frame twist rotated back to the world is the world velocity
         assert rotate_vector(orientation, np.array([v.x, v.y, v.z])) == pytest.approx(

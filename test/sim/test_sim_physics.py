@@ -126,8 +126,9 @@ def test_same_design_gives_identical_objectives_whatever_ran_before() -> None:
 
 def test_soft_soil_objectives_converge_with_the_time_step() -> None:
     shipped = load_scenario("C")
+    settings = shipped.sim
     fine = dataclasses.replace(shipped, sim=dataclasses.replace(
-        shipped.sim, time_step=shipped.sim.time_step / 4, sample_every=4 * shipped.sim.sample_every))
+        settings, time_step=settings.time_step / 4, sample_every=4 * settings.sample_every))
     coarse_result = evaluate("exomars", {}, shipped)
     fine_result = evaluate("exomars", {}, fine)
     assert coarse_result.status is Status.OK and fine_result.status is Status.OK
