@@ -7,9 +7,11 @@ PY := $(VENV)/bin/python
 install:
 	@bash tools/install.sh
 
-# Debian tools of the tests: chromium (report page), Xvfb (PyBullet window)
+# tools of the tests beside the venv: Debian's chromium (report page) and Xvfb (PyBullet
+# window), and the Foxglove Node libraries (decoding recordings as Foxglove does)
 test-tools:
 	@bash tools/install_test_tools.sh
+	@bash tools/install_node_tools.sh
 
 test: install test-tools
 	$(PY) -m pytest -q -m "not slow" test
@@ -21,8 +23,10 @@ lint: install
 	$(VENV)/bin/ruff check .
 
 demo: install
-	$(VENV)/bin/rot optimize scenarios/studies/demo.yaml --out demo_out --quiet
-	@echo "demo: summary in demo_out/summary.json, node logs in demo_out/logs"
+	$(VENV)/bin/rot optimize scenarios/studies/demo.yaml --out demo_out --force --quiet
+	$(VENV)/bin/rot report demo_out/run.mcap --out demo_out/report
+	@echo "demo: report in demo_out/report/index.html, recording in demo_out/run.mcap," \
+	      "summary in demo_out/summary.json, node logs in demo_out/logs"
 
 bench: install
 	$(PY) benchmarks/bench_terramech.py --json

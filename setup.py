@@ -28,6 +28,7 @@ setup(
         ("share/ament_index/resource_index/packages", [f"resource/{PACKAGE}"]),
         (f"share/{PACKAGE}", ["package.xml"]),
         *tree_data_files("scenarios", "scenarios"),
+        *tree_data_files("share/foxglove", "foxglove"),
     ],
     install_requires=["setuptools"],
     zip_safe=True,
@@ -41,6 +42,7 @@ setup(
             "rot = rot_ros.cli:main",
             "sim_node = rot_ros.sim_node:main",
             "optimizer_node = rot_ros.optimizer_node:main",
+            "recorder_node = rot_ros.recorder_node:main",
         ],
     },
 )

@@ -88,7 +88,10 @@ def measure_overhead(scenario: str, repeats: int, domain_id: int) -> dict[str, o
     In-process evaluations alternate with the round trips, so that a change of load on
     the machine affects both alike.
     """
-    goal = Evaluate.Goal(design=Design(id="nominal", concept="exomars"), scenario=scenario)
+    design = Design(id="nominal", concept="exomars")
+    plain = Evaluate.Goal(design=design, scenario=scenario)
+    # a goal with telemetry publishes at the sim node's rate to whoever listens
+    watched = Evaluate.Goal(design=design, scenario=scenario, telemetry=True)
     evaluate("exomars", {}, scenario)  # warm the caches like the node's first goal does
     env = graph_environment(domain_id)
     os.environ[DISCOVERY_RANGE_ENV] = env[DISCOVERY_RANGE_ENV]
@@ -105,7 +108,7 @@ def measure_overhead(scenario: str, repeats: int, domain_id: int) -> dict[str, o
         if not client.wait_for_server(timeout_sec=60.0):
             raise TimeoutError("the sim node did not start")
 
-        def round_trips() -> tuple[list[float], list[float], list[float]]:
+        def round_trips(goal: Evaluate.Goal) -> tuple[list[float], list[float], list[float]]:
             trips, served, local = [], [], []
             for number in range(repeats + 1):  # the first round trip warms the node up
                 started = time.perf_counter()
@@ -117,10 +120,10 @@ def measure_overhead(scenario: str, repeats: int, domain_id: int) -> dict[str, o
                     local.append(evaluate("exomars", {}, scenario).wall_time_s)
             return trips, served, local
 
-        quiet_trips, quiet_served, quiet_local = round_trips()
+        quiet_trips, quiet_served, quiet_local = round_trips(plain)
         subscriptions = _subscribe_telemetry(node, names.sim_namespace(scenario, 0))
         time.sleep(1.0)  # discovery of the new subscriptions
-        busy_trips, busy_served, busy_local = round_trips()
+        busy_trips, busy_served, busy_local = round_trips(watched)
         for subscription in subscriptions:
             node.destroy_subscription(subscription)
         client.destroy()

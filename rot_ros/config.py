@@ -38,6 +38,12 @@ def read_yaml_mapping(path: Path) -> dict[str, Any]:
         raise ConfigError(f"{path}: cannot read: {error}") from None
     try:
         data = yaml.safe_load(text)
+    except yaml.constructor.ConstructorError as error:
+        # a tag such as !!python/object: safe loading builds no objects, so it is refused
+        mark = error.problem_mark
+        where = f" (line {mark.line + 1})" if mark is not None else ""
+        raise ConfigError(f"{path}: YAML tag not allowed{where}: {error.problem}; only plain "
+                          f"mappings, lists, strings, numbers and booleans are read") from None
     except yaml.YAMLError as error:
         mark = getattr(error, "problem_mark", None)
         where = f" (line {mark.line + 1})" if mark is not None else ""

@@ -9,10 +9,20 @@ workers (:class:`rot_ros.ros.dispatcher.Dispatcher`). Designs that break the stu
 constraints are not simulated: every scenario records them ``infeasible``, and the
 optimizer's penalty applies (:mod:`rot_ros.optimize.normalisation`).
 
-It publishes every design on ``/rot/designs``, every counted result on ``/rot/results``
-and one summary per generation on ``/rot/generations`` (all transient-local, so late
-joiners get the whole run), writes ``checkpoint.json`` after each generation and
+It publishes every design on ``/rot/designs`` followed by its URDF on
+``/rot/robot_description``, every counted result on ``/rot/results`` and one summary per
+generation on ``/rot/generations`` (all transient-local, so late joiners get the whole
+run), writes ``checkpoint.json`` after each generation and
 ``summary.json`` at the end (also when interrupted) into ``out``, and exits.
+
+Telemetry (parameter ``telemetry``): ``none``; ``nominal+best`` (default), the nominal's
+jobs ask the sim nodes for telemetry and, after the last generation, the selected optimum
+(:func:`rot_ros.optimize.selection.selected_optimum`) is simulated once more in every
+scenario with telemetry, its results going to ``/rot/replays`` (not counted; only when a
+recorder, or another subscriber of ``/rot/replays``, is on the graph); ``all``,
+every job asks for telemetry. With ``record:=true`` (a recorder was started with the
+run) the node waits for the recorder before the nominal, so that nothing is published
+before it listens.
 
 Same study and seed give the same designs and Pareto front whatever the number of workers
 and whoever ran what: results are keyed by ``(design_id, scenario)``, and every
@@ -34,18 +44,22 @@ from pathlib import Path
 
 from rclpy.node import Node
 from rclpy.task import Future
+from std_msgs.msg import String
 
 from rot_interfaces.msg import Design, GenerationSummary
 from rot_interfaces.msg import EvaluationResult as ResultMsg
 from rot_ros.errors import ConfigError, RotError
 from rot_ros.optimize import Candidate, Optimization, Study, load_study
 from rot_ros.optimize import GenerationSummary as CoreSummary
+from rot_ros.optimize.selection import selected_optimum
+from rot_ros.record.metadata import DEFAULT_TELEMETRY_POLICY, TELEMETRY_POLICIES
+from rot_ros.record.topics import RECORDER_NAME, REPLAYS_TOPIC, ROBOT_DESCRIPTION_TOPIC
 from rot_ros.ros import names, qos
 from rot_ros.ros.convert import DesignSpec, WorkerResult, design_to_msg, result_to_msg
-from rot_ros.ros.dispatcher import Dispatcher, Job, JobKey
+from rot_ros.ros.dispatcher import Dispatcher, DispatchStats, Job, JobKey
 from rot_ros.ros.parameters import declare_bool, declare_float, declare_int, declare_string
 from rot_ros.ros.spin import EXIT_FAILURE, EXIT_OK, EXIT_USAGE, run_node, watch_parent
-from rot_ros.rovers import Constraints, check_constraints
+from rot_ros.rovers import Constraints, RoverModel, check_constraints
 from rot_ros.sim.result import EvaluationResult, Status
 
 NODE_NAME = "optimizer"
@@ -57,6 +71,10 @@ TIMEOUT_PER_NOMINAL = 20.0
 """Automatic job timeout: this many times the nominal's wall time in the scenario..."""
 MIN_JOB_TIMEOUT = 60.0
 """...but at least this many seconds."""
+RECORDER_TIMEOUT = 20.0
+"""Seconds to wait for the recorder (``record:=true``) before going on without it."""
+REPLAY_TOLERANCE = 1e-9
+"""Relative difference of a replay's objectives from the counted result that is reported."""
 
 
 def cpu_cores() -> int:
@@ -164,6 +182,12 @@ class OptimizerNode(Node):
         parent_pid = declare_int(self, "parent_pid", 0,
                                  "shut down when this process is no longer the parent (0: "
                                  "never)", high=2**31 - 1)
+        self.telemetry = declare_string(
+            self, "telemetry", DEFAULT_TELEMETRY_POLICY,
+            "evaluations with telemetry: none, nominal+best (the nominal, and replays of the "
+            "selected optimum), all", choices=TELEMETRY_POLICIES)
+        self.record = declare_bool(self, "record", False,
+                                   "a recorder runs with this study: wait for it first")
         self.study = apply_overrides(load_study(study_path), population=population,
                                      generations=generations, seed=seed)
         self.out = Path(out)
@@ -178,8 +202,14 @@ class OptimizerNode(Node):
         self._results = self.create_publisher(ResultMsg, names.RESULTS_TOPIC, qos.log())
         self._summaries = self.create_publisher(GenerationSummary, names.GENERATIONS_TOPIC,
                                                 qos.log())
-        self.dispatcher = Dispatcher(self, heartbeat_timeout=heartbeat_timeout,
-                                     max_attempts=max_attempts, on_result=self._publish_result)
+        self._descriptions = self.create_publisher(String, ROBOT_DESCRIPTION_TOPIC, qos.log())
+        self._replays = self.create_publisher(ResultMsg, REPLAYS_TOPIC, qos.log())
+        dispatching = {"heartbeat_timeout": heartbeat_timeout, "max_attempts": max_attempts}
+        self.dispatcher = Dispatcher(self, **dispatching, on_result=self._publish_result)
+        # made now, so that it knows the workers when the replays start
+        self.replay_dispatcher = Dispatcher(self, **dispatching,
+                                            on_result=self._publish_replay) \
+            if self.telemetry == "nominal+best" else None
         self.optimization: Optimization | None = None
         self._started = 0.0
         self._ended: float | None = None
@@ -223,11 +253,13 @@ class OptimizerNode(Node):
         self.get_logger().info(f"study {study.name}: waiting for workers of scenarios "
                                f"{', '.join(scenario_ids)}")
         self._require_workers(scenario_ids)
+        if self.record:
+            self._wait_for_recorder()
         self._started = time.monotonic()
         while not optimization.done and not self._stop.is_set():
             candidates = optimization.ask()
             keys = self._run_generation(optimization, candidates)
-            results = self._gather(keys)
+            results = self._gather(keys, optimization)
             if self._stop.is_set():
                 break
             summary = optimization.tell({k: r.result for k, r in results.items()})
@@ -238,9 +270,68 @@ class OptimizerNode(Node):
             self.get_logger().info(
                 f"generation {summary.generation}: {summary.evaluations} evaluations, "
                 f"{summary.pareto_size} on the front, hypervolume {summary.hypervolume:.4g}")
+        if optimization.done and not self._stop.is_set() and self.telemetry == "nominal+best":
+            if self._replays_watched():
+                self._replay_optimum(optimization)
+            else:
+                self.get_logger().info("no recorder on the graph: the selected optimum is "
+                                       "not replayed with telemetry")
 
-    def _gather(self, keys: list[JobKey]) -> dict[JobKey, WorkerResult]:
+    def _replays_watched(self) -> bool:
+        """Whether a recorder (or anyone listening to the replays) would get a replay."""
+        return ((RECORDER_NAME, names.ROOT) in self.get_node_names_and_namespaces()
+                or self._replays.get_subscription_count() > 0)
+
+    def _wait_for_recorder(self) -> None:
+        """Wait until the recorder listens to the designs (it then discovers the rest)."""
+        deadline = time.monotonic() + RECORDER_TIMEOUT
+        while not self._stop.is_set():
+            if any(info.node_name == RECORDER_NAME and info.node_namespace == names.ROOT
+                   for info in self.get_subscriptions_info_by_topic(names.DESIGNS_TOPIC)):
+                return
+            if time.monotonic() > deadline:
+                self.get_logger().warning(f"no recorder after {RECORDER_TIMEOUT:g} s; the "
+                                          "run starts without waiting for it")
+                return
+            time.sleep(0.1)
+
+    def _replay_optimum(self, optimization: Optimization) -> None:
+        """Simulate the selected optimum again in every scenario, with telemetry.
+
+        The results go to ``/rot/replays``; evaluations are deterministic, so a replay
+        whose objectives differ from the counted result is reported.
+        """
+        chosen = selected_optimum(optimization)
+        if chosen is None:
+            self.get_logger().warning("no feasible design on the front: no replay")
+            return
+        candidate = optimization.candidate(chosen["design_id"])
+        design = DesignSpec(candidate.design_id, candidate.generation, self.study.rover,
+                            dict(candidate.parameters))
+        self.get_logger().info(f"replaying the selected optimum {design.design_id} with "
+                               "telemetry")
+        assert self.replay_dispatcher is not None
+        self.replay_dispatcher.submit(
+            Job(design, spec.id, self._timeout(spec.id), telemetry=True)
+            for spec in self.study.scenarios)
+        results = self.replay_dispatcher.wait_all(
+            [(design.design_id, spec.id) for spec in self.study.scenarios], stop=self._stop)
+        for (_, scenario), replay in results.items():
+            for name, value in replay.result.objectives.items():
+                counted = chosen["objectives"].get(f"{scenario}.{name}")
+                if counted is not None and not math.isclose(value, counted,
+                                                            rel_tol=REPLAY_TOLERANCE):
+                    self.get_logger().warning(
+                        f"the replay of {design.design_id} in {scenario} gives {name} = "
+                        f"{value:.9g}, the counted evaluation {counted:.9g}: the simulation "
+                        "is not deterministic")
+
+    def _gather(self, keys: list[JobKey], optimization: Optimization
+                ) -> dict[JobKey, WorkerResult]:
         """Wait for the results of ``keys``, unless a scenario stays without workers.
+
+        When the run stops (Ctrl-C, the parent is gone), the results counted so far go into
+        the checkpoint, so that a resumed run evaluates none of them again.
 
         Raises:
             RotError: Jobs of a scenario wait while no worker of it has been alive for
@@ -249,7 +340,13 @@ class OptimizerNode(Node):
         orphaned: dict[str, float] = {}  # scenario -> since when it has no worker
         while True:
             results = self.dispatcher.wait_all(keys, timeout=1.0, stop=self._stop)
-            if len(results) == len(keys) or self._stop.is_set():
+            if self._stop.is_set():
+                if results:
+                    optimization.record({k: r.result for k, r in results.items()})
+                    write_json(self.out / CHECKPOINT_FILE, optimization.checkpoint(),
+                               indent=None)
+                return results
+            if len(results) == len(keys):
                 return results
             now = time.monotonic()
             for scenario in {key[1] for key in keys if key not in results}:
@@ -285,15 +382,18 @@ class OptimizerNode(Node):
         for candidate in candidates:
             design = DesignSpec(candidate.design_id, candidate.generation, self.study.rover,
                                 dict(candidate.parameters))
+            model, reasons = self._check(optimization, candidate)
             self._designs.publish(design_to_msg(design))
+            self._descriptions.publish(String(data=model.urdf if model is not None else ""))
             keys = [(candidate.design_id, spec.id) for spec in self.study.scenarios
                     if (candidate.design_id, spec.id) in pending]
             if not keys:
                 continue
-            reasons = self._infeasibility(optimization, candidate)
             if not reasons:
-                self.dispatcher.submit(Job(design, scenario, self._timeout(scenario))
-                                       for _, scenario in keys)
+                telemetry = self.telemetry == "all" or (self.telemetry == "nominal+best"
+                                                        and candidate.generation == 0)
+                self.dispatcher.submit(Job(design, scenario, self._timeout(scenario),
+                                           telemetry=telemetry) for _, scenario in keys)
                 continue
             for key in keys:
                 result = EvaluationResult(scenario=key[1], status=Status.INFEASIBLE,
@@ -302,13 +402,15 @@ class OptimizerNode(Node):
                     candidate.design_id, self.get_fully_qualified_name(), result))
         return [job for job in optimization.jobs(candidates) if job in pending]
 
-    def _infeasibility(self, optimization: Optimization, candidate: Candidate) -> str:
-        """Why a design breaks the study's constraints ("" when it does not)."""
+    def _check(self, optimization: Optimization, candidate: Candidate
+               ) -> tuple[RoverModel | None, str]:
+        """A design's rover (None when it cannot be built) and why it breaks the study's
+        constraints ("" when it does not)."""
         try:
             model = optimization.concept.build(candidate.parameters)
         except RotError as error:
-            return str(error)
-        return "; ".join(check_constraints(model, self.constraints))
+            return None, str(error)
+        return model, "; ".join(check_constraints(model, self.constraints))
 
     def _timeout(self, scenario: str) -> float:
         if self.job_timeout > 0.0:
@@ -323,6 +425,9 @@ class OptimizerNode(Node):
     # -- publishing --------------------------------------------------------------------------
     def _publish_result(self, result: WorkerResult) -> None:
         self._results.publish(result_to_msg(result.result, result.design_id, result.worker))
+
+    def _publish_replay(self, result: WorkerResult) -> None:
+        self._replays.publish(result_to_msg(result.result, result.design_id, result.worker))
 
     def _publish_summary(self, summary: CoreSummary) -> None:
         names_ = list(summary.best_normalised)
@@ -340,6 +445,8 @@ class OptimizerNode(Node):
         end = self._ended if self._ended is not None else time.monotonic()
         wall = end - self._started if self._started else 0.0
         stats = self.dispatcher.stats
+        replays = self.replay_dispatcher.stats if self.replay_dispatcher is not None else \
+            DispatchStats()
         workers = stats.max_workers
         cores = cpu_cores()
         data.update({
@@ -351,6 +458,8 @@ class OptimizerNode(Node):
             "evaluation_wall_time_s": stats.evaluation_wall_time,
             "dispatched": stats.dispatched,
             "retried": stats.retried,
+            # telemetry replays of the selected optimum (not counted as evaluations)
+            "replays_dispatched": replays.dispatched,
             "interrupted": optimization is None or not optimization.done,
         })
         return data
@@ -369,6 +478,8 @@ class OptimizerNode(Node):
         """Stop the run (the summary is written by the run's thread) and the dispatcher."""
         self._stop.set()
         self.dispatcher.close()
+        if self.replay_dispatcher is not None:
+            self.replay_dispatcher.close()
         self._thread.join(timeout=10.0)
 
 

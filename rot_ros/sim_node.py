@@ -11,7 +11,9 @@ Run with ``ros2 run rot_ros sim_node --ros-args -p scenario:=C -p worker:=0`` (o
   nominal by default) into the scenario and runs it continuously, driven by ``cmd_vel``
   (see :mod:`rot_ros.ros.drive`).
 
-Both modes publish telemetry (:mod:`rot_ros.ros.telemetry`). Parameters (``ros2 param
+Both modes publish telemetry (:mod:`rot_ros.ros.telemetry`): drive mode always,
+evaluate mode for the goals that ask for it (``telemetry`` field of the goal) while
+somebody listens, at ``telemetry_rate_hz`` per simulated second. Parameters (``ros2 param
 describe`` shows them): ``scenario``, ``worker``, ``mode``, ``telemetry_rate_hz``,
 ``constraints``, ``heartbeat_period_s``, ``rover``, ``parameter_names``,
 ``parameter_values``, ``real_time_factor``, ``cmd_vel_timeout_s``, ``parent_pid``.

@@ -115,6 +115,10 @@ fi
 mkdir -p "$VENV/share/ament_index/resource_index/packages" "$VENV/share/rot_ros" "$VENV/lib/rot_ros"
 : > "$VENV/share/ament_index/resource_index/packages/rot_ros"
 cp -f "$ROOT/package.xml" "$VENV/share/rot_ros/package.xml"
+# the Foxglove layout, where setup.py's data_files put it in a non-editable install
+mkdir -p "$VENV/share/rot_ros/foxglove"
+cp -f "$ROOT/share/foxglove/layout.json" "$ROOT/share/foxglove/README.md" \
+  "$VENV/share/rot_ros/foxglove/"
 # executables where ros2run looks for them: <prefix>/lib/<package>/<executable>
 for exe in "$VENV"/bin/sim_node "$VENV"/bin/optimizer_node "$VENV"/bin/recorder_node; do
   [[ -x $exe ]] || continue

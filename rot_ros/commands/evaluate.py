@@ -11,8 +11,8 @@ from pathlib import Path
 from rot_ros.config import Fields, check_number, read_yaml_mapping
 from rot_ros.errors import ConfigError
 from rot_ros.rovers import get_concept
-from rot_ros.scenario.loader import load_scenario, scenario_files
-from rot_ros.sim.evaluate import evaluate
+from rot_ros.scenario.loader import check_components, load_scenario, scenario_files
+from rot_ros.sim.evaluate import default_components, evaluate
 from rot_ros.sim.world import check_display
 
 
@@ -84,8 +84,11 @@ def run(args: argparse.Namespace) -> int:
     else:
         scenarios = [load_scenario(args.scenario)]
     results = {}
+    components = default_components()
+    for scenario in scenarios:  # a refused component is bad input: stop before simulating
+        check_components(scenario, components)
     for scenario in scenarios:
-        result = evaluate(concept, values, scenario, gui=args.gui)
+        result = evaluate(concept, values, scenario, components=components, gui=args.gui)
         results[scenario.id] = result.to_dict()
         if not args.json:
             print(_line(scenario.id, result.to_dict()), flush=True)

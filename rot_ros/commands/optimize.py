@@ -4,15 +4,26 @@ One ``sim_node`` process per scenario and worker, the ``optimizer_node`` and, wh
 recording module exists (``rot_ros.recorder_node``), a recorder, all on their own ROS
 domain with discovery limited to this host (``--network`` lifts that, for workers on
 other machines). A progress bar shows evaluations, generation and the best design; when
-the optimizer ends, or on Ctrl-C, every process started here is stopped. DIR receives
-``summary.json``, ``checkpoint.json`` and ``logs/<process>.log``.
+the optimizer ends, or on Ctrl-C, every process started here is stopped (within
+:data:`STOP_BUDGET` seconds). DIR receives ``summary.json``, ``checkpoint.json`` and
+``logs/<process>.log``.
+
+Faults: a sim node that exits (a crash, ``kill -9``) is started again, and so is one
+whose heartbeat stops for ``--hang-timeout`` seconds (it is killed first); the optimizer
+sends the lost jobs elsewhere. Every node watches this process and exits when it is gone,
+so a killed ``rot optimize`` leaves no orphans, and ``--resume`` continues its checkpoint.
+A folder that holds a run of another study is refused unless ``--resume`` or ``--force``.
 """
 
 from __future__ import annotations
 
 import argparse
+import contextlib
 import importlib.util
+import json
+import math
 import os
+import signal
 import sys
 import time
 from pathlib import Path
@@ -21,6 +32,7 @@ from typing import TYPE_CHECKING
 import yaml
 
 from rot_ros.errors import ConfigError, UnknownNameError
+from rot_ros.record.metadata import DEFAULT_TELEMETRY_POLICY, TELEMETRY_POLICIES
 
 if TYPE_CHECKING:  # ROS modules load only when the command runs (``rot --help`` needs none)
     from rot_ros.optimize import Study
@@ -30,9 +42,22 @@ if TYPE_CHECKING:  # ROS modules load only when the command runs (``rot --help``
 REFERENCE_ROVERS = ("exomars", "rocker_bogie")
 DEFAULT_STUDY = "demo"
 RECORDER_MODULE = "rot_ros.recorder_node"
-"""Started with ``out``, ``study`` and ``parent_pid`` parameters when it can be imported."""
+"""Started with ``out`` (DIR/run.mcap), ``study``, ``telemetry`` and ``parent_pid``
+parameters when it can be imported."""
 MAX_RESTARTS = 3
 """Times a sim node that fails on its own is started again during a run."""
+HANG_TIMEOUT = 30.0
+"""Least seconds without a heartbeat after which a sim node counts as hung (the default
+is at least twice the optimizer's heartbeat timeout)."""
+HEARTBEAT_TIMEOUT = 5.0
+"""Seconds of silence after which the optimizer sends a worker's job elsewhere, with up to
+two sim processes per core; scaled up with more (see :func:`heartbeat_timeout`)."""
+STARTUP_TIMEOUT = 180.0
+"""Seconds a (re)started sim node may take to send its first heartbeat (many start at once)."""
+STOP_BUDGET = 9.0
+"""Seconds within which every process is stopped at the end or on Ctrl-C."""
+RUN_FILES = ("checkpoint.json", "summary.json")
+"""Files whose presence means that a folder holds a run."""
 EXIT_USAGE = 2
 EXIT_INTERRUPTED = 130
 
@@ -79,9 +104,22 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                              "1..101)")
     parser.add_argument("--job-timeout", type=float, default=0.0, metavar="S",
                         help="seconds before a job is re-dispatched (default: automatic)")
+    parser.add_argument("--hang-timeout", type=float, metavar="S",
+                        help="kill and restart a sim node whose heartbeat stops for S seconds "
+                             f"(default: {HANG_TIMEOUT:g}, more with more sim processes than "
+                             "cores)")
     parser.add_argument("--resume", action="store_true",
                         help="continue from DIR/checkpoint.json")
+    parser.add_argument("--force", action="store_true",
+                        help="overwrite DIR even when it holds a run of another study")
     parser.add_argument("--quiet", action="store_true", help="no progress bar")
+    parser.add_argument("--telemetry", choices=TELEMETRY_POLICIES,
+                        default=DEFAULT_TELEMETRY_POLICY,
+                        help="evaluations recorded with telemetry in DIR/run.mcap: none, "
+                             "nominal+best (the nominal, and a replay of the selected optimum "
+                             "in every scenario; default), all")
+    parser.add_argument("--telemetry-rate", type=float, default=10.0, metavar="HZ",
+                        help="telemetry samples per simulated second (default 10)")
     parser.set_defaults(func=run)
 
 
@@ -98,8 +136,10 @@ def study_path(args: argparse.Namespace) -> Path:
         raise ConfigError("give either STUDY.yaml or --rover, not both")
     if args.study:
         path = Path(args.study)
-        if not path.is_file():
+        if not path.exists():
             raise ConfigError(f"study file {path} does not exist")
+        if not path.is_file():
+            raise ConfigError(f"study file {path} is not a file; give a study YAML file")
         return path
     if args.rover is not None and args.rover not in REFERENCE_ROVERS:
         raise UnknownNameError("rover", args.rover, REFERENCE_ROVERS)
@@ -128,8 +168,73 @@ def check_arguments(args: argparse.Namespace) -> None:
         raise ConfigError(f"--seed must be >= 0, got {args.seed}")
     if args.domain_id is not None and not 0 <= args.domain_id <= MAX_DOMAIN_ID:
         raise ConfigError(f"--domain-id must be in 0..{MAX_DOMAIN_ID}, got {args.domain_id}")
-    if not args.job_timeout >= 0.0 or args.job_timeout == float("inf"):
+    if not args.job_timeout >= 0.0 or args.job_timeout == math.inf:
         raise ConfigError(f"--job-timeout must be a finite number >= 0, got {args.job_timeout}")
+    if args.hang_timeout is not None and not 0.0 < args.hang_timeout < math.inf:
+        raise ConfigError(f"--hang-timeout must be a finite number > 0, got "
+                          f"{args.hang_timeout}")
+    if not 0.0 < args.telemetry_rate < math.inf:
+        raise ConfigError(f"--telemetry-rate must be a finite number > 0, got "
+                          f"{args.telemetry_rate}")
+    if args.resume and args.force:
+        raise ConfigError("give either --resume (continue DIR) or --force (start DIR over), "
+                          "not both")
+
+
+def heartbeat_timeout(sims: int, cores: int | None = None) -> float:
+    """Seconds of heartbeat silence that mean a worker is gone, for ``sims`` processes.
+
+    A sim process holds Python's lock while PyBullet builds a world, and with many more
+    processes than cores it gets a small share of the CPU: its heartbeat then comes late
+    although it works. The timeout grows with that oversubscription.
+
+    Args:
+        sims: Sim processes of the graph.
+        cores: CPU cores; those this process may use when None.
+    """
+    available = cores or len(os.sched_getaffinity(0))
+    return HEARTBEAT_TIMEOUT * max(1.0, sims / (2.0 * available))
+
+
+def check_output_folder(out: Path, study: Study, *, resume: bool, force: bool) -> None:
+    """Refuse an output folder that holds a run of another study; clear it with ``force``.
+
+    A folder holds a run when it has ``checkpoint.json`` or ``summary.json``. The run is
+    another study's when the checkpoint's fingerprint (everything that shapes a run but
+    its number of generations) differs from this study's, or, without a checkpoint, when
+    the summary names another study. Resuming such a folder is refused as well; ``force``
+    deletes the old run's checkpoint and summary instead.
+
+    Raises:
+        ConfigError: The folder holds a run of another study (or an unreadable one) and
+            ``force`` is not given.
+    """
+    from rot_ros.optimize import Optimization
+
+    if not out.is_dir() or not any((out / name).is_file() for name in RUN_FILES):
+        return
+    if force:
+        for name in RUN_FILES:
+            (out / name).unlink(missing_ok=True)
+        return
+    hint = "choose another --out or give --force to overwrite it"
+    checkpoint = out / "checkpoint.json"
+    try:
+        if checkpoint.is_file():
+            held = json.loads(checkpoint.read_text(encoding="utf-8"))
+            same = isinstance(held, dict) and \
+                held.get("fingerprint") == Optimization(study).fingerprint
+        else:
+            held = json.loads((out / "summary.json").read_text(encoding="utf-8"))
+            same = isinstance(held, dict) and held.get("study") == study.name
+    except (OSError, ValueError) as error:
+        raise ConfigError(f"--out {out} holds an unreadable run ({error}); {hint}") from None
+    if not same:
+        name = held.get("study") if isinstance(held, dict) else None
+        raise ConfigError(f"--out {out} holds a run of another study ({name!r}, or other "
+                          f"parameters, scenarios, algorithm, population or seed) than "
+                          f"{study.name!r}; {'--resume needs the same study; ' * resume}"
+                          f"{hint}")
 
 
 def run(args: argparse.Namespace) -> int:
@@ -142,12 +247,20 @@ def run(args: argparse.Namespace) -> int:
         raise ConfigError("rot optimize needs ROS 2 (rclpy and rot_interfaces); install with "
                           "`make install` and run .venv/bin/rot") from None
     from rot_ros.optimize import load_study, resolve_design_space
+    from rot_ros.optimize.design_space import check_constraints_satisfiable
+    from rot_ros.scenario.loader import check_components, load_scenario
+    from rot_ros.sim.evaluate import default_components
 
     study = apply_overrides(load_study(path), population=args.population or 0,
                             generations=args.generations or 0,
                             seed=-1 if args.seed is None else args.seed)
-    resolve_design_space(study)  # a study that does not fit its rover fails here, not later
+    # a study that does not fit its rover, or that no design can meet, fails here, not later
+    check_constraints_satisfiable(study, *resolve_design_space(study))
+    components = default_components()
+    for spec in study.scenarios:  # bad scenario files fail here too, not in the sim nodes
+        check_components(load_scenario(spec.source), components)
     out = Path(args.out) if args.out else Path("rot_out") / study.name
+    check_output_folder(out, study, resume=args.resume, force=args.force)
     try:
         out.mkdir(parents=True, exist_ok=True)
     except OSError as error:
@@ -188,11 +301,15 @@ class GraphSupervisor:
 
     def __init__(self, args: argparse.Namespace, path: Path, study: Study, out: Path,
                  env: dict[str, str], domain: int) -> None:
+        from rot_ros.ros.names import sim_namespace
         from rot_ros.ros.processes import ProcessGroup, node_command
 
         self.study = study
         self.domain = domain
         self.network = args.network
+        silence = heartbeat_timeout(len(study.scenarios) * args.workers)
+        self.hang_timeout = float(args.hang_timeout) if args.hang_timeout is not None else \
+            max(HANG_TIMEOUT, 2.0 * silence)
         self.group = ProcessGroup(env, out / "logs")
         me = os.getpid()
         constraints = yaml.safe_dump(dict(study.constraints), default_flow_style=True).strip() \
@@ -200,18 +317,24 @@ class GraphSupervisor:
         self.sim_commands = {
             f"sim_{spec.id}_w{worker}": node_command("rot_ros.sim_node", {
                 "scenario": spec.source, "worker": worker, "constraints": constraints,
-                "parent_pid": me})
+                "telemetry_rate_hz": float(args.telemetry_rate), "parent_pid": me})
             for spec in study.scenarios for worker in range(args.workers)}
+        self.sim_nodes = {f"sim_{spec.id}_w{worker}":
+                          f"{sim_namespace(spec.id, worker)}/sim_node"
+                          for spec in study.scenarios for worker in range(args.workers)}
+        recording = importlib.util.find_spec(RECORDER_MODULE) is not None
         self.optimizer_command = node_command("rot_ros.optimizer_node", {
             "study": str(path), "out": str(out), "population": study.population,
             "generations": study.generations, "seed": study.seed,
             "job_timeout_s": float(args.job_timeout), "resume": bool(args.resume),
-            "parent_pid": me})
+            "heartbeat_timeout_s": silence,
+            "telemetry": args.telemetry, "record": recording, "parent_pid": me})
         self.recorder_command = node_command(RECORDER_MODULE, {
-            "out": str(out), "study": str(path), "parent_pid": me}) \
-            if importlib.util.find_spec(RECORDER_MODULE) is not None else None
+            "out": str(out / "run.mcap"), "study": str(path), "telemetry": args.telemetry,
+            "parent_pid": me}) if recording else None
         self.total = (1 + study.population * study.generations) * len(study.scenarios)
         self.sims: dict[str, ManagedProcess] = {}
+        self.started: dict[str, float] = {}
         self.restarts: dict[str, int] = {}
 
     def run(self, *, quiet: bool) -> int:
@@ -226,8 +349,8 @@ class GraphSupervisor:
         monitor = None
         try:
             with interrupt_as_exception():
-                self.sims = {name: self.group.start(name, command)
-                             for name, command in self.sim_commands.items()}
+                for name in self.sim_commands:
+                    self._start_sim(name)
                 if self.recorder_command is not None:
                     self.group.start("recorder", self.recorder_command)
                 optimizer = self.group.start("optimizer", self.optimizer_command)
@@ -236,16 +359,20 @@ class GraphSupervisor:
                 return 0
         except KeyboardInterrupt:
             print("rot optimize: interrupted; stopping the graph", file=sys.stderr)
-            self._stop_optimizer_first()
             return EXIT_INTERRUPTED
         except GraphError as failure:
             print(f"rot optimize: error: {failure}", file=sys.stderr)
-            self._stop_optimizer_first()
             return failure.code
         finally:
-            self.group.close()
-            if monitor is not None:
-                monitor.close()
+            # a second Ctrl-C must not cut the shutdown short (it is bounded anyway)
+            previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+            try:
+                self._stop_all()
+                self.group.close()
+                if monitor is not None:
+                    monitor.close()
+            finally:
+                signal.signal(signal.SIGINT, previous)
 
     def _watch(self, optimizer: ManagedProcess, monitor: RunMonitor, *, quiet: bool) -> None:
         """Wait for the optimizer, restarting sim nodes that fail; show progress.
@@ -271,6 +398,7 @@ class GraphSupervisor:
             task = bar.add_task("nominal", total=self.total, best="")
             shown = "nominal"
             while optimizer.returncode is None:
+                self._kill_hung_sims(monitor)
                 self._restart_failed_sims()
                 progress = monitor.snapshot()
                 best = (f"best Σf² {progress.best_aggregate:.3g} ({progress.best_design})"
@@ -305,11 +433,48 @@ class GraphSupervisor:
             self.restarts[name] = self.restarts.get(name, 0) + 1
             print(f"rot optimize: {name} exited with code {code}; restarting it",
                   file=sys.stderr)
-            self.sims[name] = self.group.start(name, self.sim_commands[name])
+            self._start_sim(name)
 
-    def _stop_optimizer_first(self) -> None:
-        """Stop the optimizer before the rest, so that it writes its (partial) summary."""
-        self.group.stop([p for p in self.group.running() if p.name == "optimizer"])
+    def _start_sim(self, name: str) -> None:
+        self.sims[name] = self.group.start(name, self.sim_commands[name])
+        self.started[name] = time.monotonic()
+
+    def _kill_hung_sims(self, monitor: RunMonitor) -> None:
+        """SIGKILL the sim nodes whose heartbeat stopped (the restart follows).
+
+        A hung process (deadlocked, stopped, starved) stays alive but stops answering; the
+        optimizer already sent its job elsewhere, and killing it frees its slot. SIGKILL
+        also ends a stopped (SIGSTOP) process.
+        """
+        now = time.monotonic()
+        for name, process in self.sims.items():
+            if process.returncode is not None:
+                continue
+            started = self.started[name]
+            heard = monitor.last_heartbeat(self.sim_nodes[name])
+            if heard is None or heard < started:
+                since, allowed = started, max(STARTUP_TIMEOUT, self.hang_timeout)
+            else:
+                since, allowed = heard, self.hang_timeout
+            if now - since > allowed:
+                print(f"rot optimize: {name} sent no heartbeat for {now - since:.0f} s; "
+                      f"killing it", file=sys.stderr)
+                with contextlib.suppress(ProcessLookupError):
+                    process.popen.send_signal(signal.SIGKILL)
+                process.popen.wait()
+
+    def _stop_all(self) -> None:
+        """Stop every process within :data:`STOP_BUDGET` seconds.
+
+        The optimizer goes first, so that it writes its checkpoint and summary with every
+        result counted; then the sim nodes and the recorder, all at once.
+        """
+        deadline = time.monotonic() + STOP_BUDGET
+        optimizer = [p for p in self.group.running() if p.name == "optimizer"]
+        self.group.stop(optimizer, interrupt_timeout=0.5 * STOP_BUDGET,
+                        terminate_timeout=0.1 * STOP_BUDGET)
+        remaining = max(deadline - time.monotonic(), 1.0)
+        self.group.stop(interrupt_timeout=0.8 * remaining, terminate_timeout=0.2 * remaining)
 
 
 def _last_error(log: Path | None) -> str:

@@ -180,3 +180,54 @@ def resolve_design_space(study: Study, concept_table: ConceptTable | None = None
                               f"range [{parameter.low:g}, {parameter.high:g}] {parameter.unit}")
         constants[name] = float(value)
     return concept, DesignSpace(concept.name, tuple(variables), constants, tuple(table))
+
+
+SATISFIABILITY_SAMPLES = 64
+"""Designs sampled to tell an infeasible nominal from constraints no design can meet."""
+
+
+def check_constraints_satisfiable(study: Study, concept: ConceptLike, space: DesignSpace
+                                  ) -> None:
+    """Refuse a study whose nominal design breaks its constraints, before anything runs.
+
+    The nominal normalises every objective, so it must be feasible. The message then tells
+    whether any design of the space meets the constraints: the nominal and
+    :data:`SATISFIABILITY_SAMPLES` seeded designs spread over the search box are checked.
+
+    Args:
+        study: The study (its ``constraints``).
+        concept: Its rover concept (with ``build(parameters)``).
+        space: Its design space.
+
+    Raises:
+        ConfigError: Unknown constraint names, or an infeasible nominal.
+    """
+    import numpy as np
+
+    from rot_ros.rovers import Constraints, check_constraints
+
+    where = f"{study.source}: " if study.source is not None else "study: "
+    try:
+        limits = Constraints.from_mapping(study.constraints)
+    except RotError as error:
+        raise ConfigError(f"{where}constraints: {error}") from None
+
+    def reasons(vector: Sequence[float]) -> list[str]:
+        try:
+            return check_constraints(concept.build(space.parameters(vector)), limits)
+        except RotError as error:
+            return [str(error)]
+
+    broken = reasons(space.nominal_vector)
+    if not broken:
+        return
+    rng = np.random.default_rng(study.seed)
+    lower, upper = np.array(space.lower), np.array(space.upper)
+    samples = lower + rng.random((SATISFIABILITY_SAMPLES, len(lower))) * (upper - lower)
+    some_feasible = any(not reasons(list(vector)) for vector in samples)
+    remedy = ("move the nominal to a feasible design or loosen them" if some_feasible else
+              f"no design of the search space meets them either ({SATISFIABILITY_SAMPLES} "
+              f"sampled); loosen them or widen the parameter ranges")
+    raise ConfigError(f"{where}constraints: the nominal design breaks them "
+                      f"({'; '.join(broken)}); the nominal normalises the objectives and must "
+                      f"be feasible: {remedy}")

@@ -5,8 +5,10 @@ Workers are known only through their heartbeats on :data:`~rot_ros.ros.names.WOR
 has been idle longest, so that load spreads over several workers of a scenario. A job is
 tried again, on any worker, when
 
-- its worker's heartbeat goes stale or says ``stopping`` (the worker died or left),
+- its worker's heartbeat goes stale or says ``stopping`` (the worker died or left), or
+  keeps saying ``idle`` without the result (the worker was restarted),
 - the goal is rejected (the worker was busy after all) or aborted (the worker failed),
+- the goal gets no answer within :data:`GOAL_RESPONSE_TIMEOUT` (request or answer lost),
 - no result came within the job's timeout (the goal is then cancelled);
 
 after ``max_attempts`` failed attempts it ends with a ``timeout`` (or ``error``) result.
@@ -49,6 +51,8 @@ TICK_PERIOD = 0.1
 """Seconds between two checks of workers and timeouts (events wake the dispatch at once)."""
 REJECT_BACKOFF = 0.5
 """Seconds a worker that rejected a goal is left alone."""
+GOAL_RESPONSE_TIMEOUT = 15.0
+"""Seconds to wait for a worker to accept or reject a goal before trying again."""
 
 
 @dataclass(frozen=True)
@@ -59,11 +63,13 @@ class Job:
         design: The design.
         scenario: Scenario id (as the workers announce it).
         timeout: Seconds an attempt may take before it is given up.
+        telemetry: Ask the worker to publish the run's telemetry.
     """
 
     design: DesignSpec
     scenario: str
     timeout: float
+    telemetry: bool = False
 
     @property
     def key(self) -> JobKey:
@@ -110,6 +116,7 @@ class _Attempt:
     started: float
     goal: ClientGoalHandle | None = None
     given_up: bool = False
+    idle_seen: float | None = None  # when its worker first said idle with the goal accepted
 
 
 @dataclass
@@ -279,6 +286,7 @@ class Dispatcher:
                     and now > worker.wait_for_idle_after):
                 worker.wait_for_idle_after = None
             if msg.state == WorkerStatus.STATE_IDLE and not self._closed:
+                self._check_idle(worker, now)
                 self._dispatch(now)
 
     def _tick(self) -> None:
@@ -314,6 +322,21 @@ class Dispatcher:
                 self._give_up(attempt, f"worker {worker.node_name} is gone")
             self.node.get_logger().warning(f"worker {worker.node_name} is gone")
 
+    def _check_idle(self, worker: Worker, now: float) -> None:
+        """Give up goals of a worker that stays idle without their result.
+
+        The result of a goal arrives right after the worker turns idle. A worker that
+        keeps saying idle for a heartbeat timeout without it was restarted (a new process
+        under the same name, e.g. by ``rot optimize`` after a ``kill -9``) faster than its
+        heartbeat went stale: the goal died with the old process.
+        """
+        for attempt in [a for a in self._running if a.worker is worker and a.goal is not None]:
+            if attempt.idle_seen is None:
+                attempt.idle_seen = now
+            elif now - attempt.idle_seen > self.heartbeat_timeout:
+                self._give_up(attempt, f"worker {worker.node_name} is idle without the "
+                                       f"result (it restarted)")
+
     def _check_timeouts(self, now: float) -> None:
         for attempt in list(self._running):
             if now - attempt.started > attempt.job.timeout:
@@ -322,6 +345,13 @@ class Dispatcher:
                 attempt.worker.wait_for_idle_after = now
                 self._give_up(attempt, f"no result within {attempt.job.timeout:g} s on "
                                        f"{attempt.worker.node_name}", status=Status.TIMEOUT)
+            elif attempt.goal is None and now - attempt.started > GOAL_RESPONSE_TIMEOUT:
+                # the request or its answer was lost (a service just discovered, a flood):
+                # try again; should the goal run after all, its result still counts first
+                attempt.worker.blocked_until = now + REJECT_BACKOFF
+                self._give_up(attempt, f"no answer to the goal within "
+                                       f"{GOAL_RESPONSE_TIMEOUT:g} s from "
+                                       f"{attempt.worker.node_name}")
 
     def _finish(self, attempt: _Attempt) -> None:
         """The attempt no longer counts as running (it ended or was given up)."""
@@ -380,7 +410,8 @@ class Dispatcher:
         self._running.add(attempt)
         worker.job = job.key
         self.stats.dispatched += 1
-        goal = Evaluate.Goal(design=design_to_msg(job.design), scenario=job.scenario)
+        goal = Evaluate.Goal(design=design_to_msg(job.design), scenario=job.scenario,
+                             telemetry=job.telemetry)
         future = worker.client.send_goal_async(goal)
         future.add_done_callback(lambda f: self._queue("goal", attempt, f))
 

@@ -9,6 +9,11 @@ stops its simulation at the next sample.
 The heartbeat (:class:`rot_interfaces.msg.WorkerStatus` on :data:`~rot_ros.ros.names.
 WORKERS_TOPIC`, latched) is published at start, on every change of state, and every
 ``heartbeat_period`` seconds; an optimizer that stops hearing it treats the worker as gone.
+
+Telemetry is published for the goals that ask for it (``telemetry`` field) while somebody
+listens; when a recorder is on the graph, such a goal waits (at most
+:data:`RECORDER_WAIT` seconds) until it listens to every telemetry topic, the wheel force
+topics of a new rover included.
 """
 
 from __future__ import annotations
@@ -24,12 +29,12 @@ from rclpy.callback_groups import MutuallyExclusiveCallbackGroup, ReentrantCallb
 from rclpy.node import Node
 
 from rot_interfaces.action import Evaluate
-from rot_interfaces.msg import WorkerStatus
+from rot_interfaces.msg import Design, WorkerStatus
 from rot_ros.errors import RotError
 from rot_ros.ros import names, qos
 from rot_ros.ros.convert import DesignSpec, design_from_msg, result_to_msg
 from rot_ros.ros.telemetry import RoverTelemetry
-from rot_ros.rovers import Constraints, get_concept
+from rot_ros.rovers import Constraints, RoverModel, get_concept
 from rot_ros.scenario.model import Scenario, TerrainType
 from rot_ros.sim.evaluate import default_components, evaluate
 from rot_ros.sim.result import EvaluationResult, Status
@@ -38,6 +43,14 @@ from rot_ros.sim.world import build_relief
 
 FEEDBACK_PERIOD = 0.5
 """Wall-clock time [s] between two feedback messages of a goal."""
+RECORDER_WAIT = 2.0
+"""Seconds a telemetry goal waits for a recorder to subscribe to the telemetry topics."""
+GOAL_REQUESTS_KEPT = 1000
+"""Goal requests queued for an answer (rclpy's default of 10 drops the rest of a flood
+unanswered; every request must be accepted or rejected)."""
+RESULT_KEPT_S = 60
+"""Seconds a finished goal's result stays available (rclpy keeps 15 min by default, which
+holds every goal of a busy worker in memory)."""
 CANCELLED = "cancelled"
 """Message of the result of a cancelled or interrupted evaluation."""
 
@@ -77,7 +90,8 @@ class EvaluationServer:
         self._server = ActionServer(
             node, Evaluate, "evaluate", execute_callback=self._execute,
             goal_callback=self._on_goal, cancel_callback=self._on_cancel,
-            callback_group=ReentrantCallbackGroup())
+            callback_group=ReentrantCallbackGroup(), result_timeout=RESULT_KEPT_S,
+            goal_service_qos_profile=qos.requests(GOAL_REQUESTS_KEPT))
         self._timer = node.create_timer(heartbeat_period, self.publish_status,
                                         callback_group=MutuallyExclusiveCallbackGroup())
         self.publish_status()
@@ -150,7 +164,7 @@ class EvaluationServer:
         except RotError as error:
             return EvaluationResult(scenario=self.scenario.id, status=Status.ERROR,
                                     message=str(error))
-        observer = self._observer(goal_handle, design)
+        observer = self._observer(goal_handle, self._telemetry_for(request, design))
 
         def should_stop() -> bool:
             return goal_handle.is_cancel_requested or self._stopping.is_set()
@@ -159,14 +173,31 @@ class EvaluationServer:
                               constraints=self.constraints, observer=observer,
                               should_stop=should_stop)
 
-    def _observer(self, goal_handle: ServerGoalHandle, design: DesignSpec
+    def _telemetry_for(self, request: Evaluate.Goal, design: DesignSpec
+                       ) -> tuple[RoverTelemetry, RoverModel] | None:
+        """The telemetry publisher and rover of a goal, when it asks for telemetry and
+        somebody listens (else None: the run costs what it costs in process)."""
+        telemetry = self.telemetry
+        if telemetry is None or not request.telemetry:
+            return None
+        try:
+            model = get_concept(design.concept).build(design.parameters)
+        except RotError:
+            return None  # the evaluation itself reports what is wrong with the design
+        telemetry.prepare(model)
+        if not telemetry.wait_for_recorder(RECORDER_WAIT):
+            self.node.get_logger().warning(
+                f"the recorder does not listen to every telemetry topic after "
+                f"{RECORDER_WAIT:g} s; the recording of {request.design.id!r} may lack some")
+        return (telemetry, model) if telemetry.watched() else None
+
+    def _observer(self, goal_handle: ServerGoalHandle,
+                  telemetry_of: tuple[RoverTelemetry, RoverModel] | None
                   ) -> Callable[[Sample], None]:
-        """Feedback and telemetry of one goal; telemetry only when someone listens."""
+        """Feedback of one goal, and its telemetry when ``telemetry_of`` is given."""
         duration = self.scenario.duration
         last_feedback = [0.0]
-        telemetry = self.telemetry
-        if telemetry is not None and not telemetry.watched():
-            telemetry = None  # nobody listens: the run costs what it costs in process
+        telemetry = telemetry_of[0] if telemetry_of is not None else None
         started = [False]
 
         def observe(sample: Sample) -> None:
@@ -179,18 +210,19 @@ class EvaluationServer:
                 return
             if not started[0]:
                 started[0] = True
-                self._begin_telemetry(telemetry, design)
+                self._begin_telemetry(telemetry, telemetry_of[1], goal_handle.request.design)
             telemetry.observe(sample)
 
         return observe
 
-    def _begin_telemetry(self, telemetry: RoverTelemetry, design: DesignSpec) -> None:
-        model = get_concept(design.concept).build(design.parameters)
+    def _begin_telemetry(self, telemetry: RoverTelemetry, model: RoverModel,
+                         design: Design) -> None:
         relief = None
         if telemetry.wants_terrain():
             relief = build_relief(self.scenario, model, default_components())
         telemetry.begin(model, relief, soft=self.scenario.terrain is TerrainType.DEFORMABLE,
-                        origin_time=self.node.get_clock().now().nanoseconds * 1e-9)
+                        origin_time=self.node.get_clock().now().nanoseconds * 1e-9,
+                        design=design)
 
     # -- shutdown ----------------------------------------------------------------------------
     def close(self, timeout: float = 5.0) -> None:

@@ -4,7 +4,8 @@ A :class:`RunMonitor` is a small node in its own context (its own domain id) tha
 subscribes to the optimizer's transient-local topics and keeps a :class:`Progress`:
 results counted, the last generation summarised, and the best aggregated objective
 (weighted sum of squared nominal-normalised objectives, as the optimizer scores it) among
-the designs whose every scenario ended ``ok``.
+the designs whose every scenario ended ``ok``. It also notes when each sim node's
+heartbeat last arrived, so that ``rot optimize`` can tell a hung worker from a busy one.
 """
 
 from __future__ import annotations
@@ -12,6 +13,7 @@ from __future__ import annotations
 import contextlib
 import os
 import threading
+import time
 from collections import defaultdict
 from dataclasses import dataclass
 
@@ -21,7 +23,7 @@ from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 
 from rot_interfaces.msg import EvaluationResult as ResultMsg
-from rot_interfaces.msg import GenerationSummary
+from rot_interfaces.msg import GenerationSummary, WorkerStatus
 from rot_ros.optimize import NOMINAL_ID, Study, aggregate, normalise
 from rot_ros.ros import names, qos
 from rot_ros.ros.processes import DISCOVERY_RANGE_ENV
@@ -72,6 +74,7 @@ class RunMonitor:
         self._raw: dict[str, dict[str, float]] = defaultdict(dict)
         self._ok: dict[str, set[str]] = defaultdict(set)
         self._nominal: dict[str, float] | None = None
+        self._heard: dict[str, float] = {}
         self.context = Context()
         rclpy.init(context=self.context, domain_id=domain_id)
         self.node = Node("rot_optimize_monitor", context=self.context,
@@ -80,6 +83,8 @@ class RunMonitor:
                                       qos.log())
         self.node.create_subscription(GenerationSummary, names.GENERATIONS_TOPIC,
                                       self._on_summary, qos.log())
+        self.node.create_subscription(WorkerStatus, names.WORKERS_TOPIC, self._on_heartbeat,
+                                      qos.latched(1000))
         self._executor = SingleThreadedExecutor(context=self.context)
         self._executor.add_node(self.node)
         self._thread = threading.Thread(target=self._spin, name="monitor", daemon=True)
@@ -93,6 +98,19 @@ class RunMonitor:
         """A copy of the progress so far."""
         with self._lock:
             return Progress(**vars(self.progress))
+
+    def last_heartbeat(self, node_name: str) -> float | None:
+        """When (``time.monotonic()``) a heartbeat of a sim node last arrived, or None.
+
+        Args:
+            node_name: Fully qualified node name, e.g. ``/rot/sim/C/w0/sim_node``.
+        """
+        with self._lock:
+            return self._heard.get(node_name)
+
+    def _on_heartbeat(self, msg: WorkerStatus) -> None:
+        with self._lock:
+            self._heard[msg.node_name] = time.monotonic()
 
     def _on_result(self, msg: ResultMsg) -> None:
         key = (msg.design_id, msg.scenario)

@@ -6,6 +6,7 @@
   summaries), so a recorder or a dashboard started mid-run still sees the whole run.
 - *telemetry*: recent samples only; a slow subscriber loses old samples rather than
   slowing the simulation.
+- *requests*: a service's queue of requests, deep enough that a flood is answered.
 """
 
 from __future__ import annotations
@@ -35,6 +36,13 @@ def log() -> QoSProfile:
 
 def telemetry(depth: int = 10) -> QoSProfile:
     """Reliable, volatile, keep the last ``depth`` samples."""
+    return QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=depth,
+                      reliability=ReliabilityPolicy.RELIABLE,
+                      durability=DurabilityPolicy.VOLATILE)
+
+
+def requests(depth: int) -> QoSProfile:
+    """Reliable, volatile, keep the last ``depth`` requests: a service under a flood."""
     return QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=depth,
                       reliability=ReliabilityPolicy.RELIABLE,
                       durability=DurabilityPolicy.VOLATILE)

@@ -5,6 +5,8 @@ Topics below the sim node's namespace (e.g. ``/rot/sim/C/w0``):
 ============================  ===============================  ==========================
 topic                         type                             content
 ============================  ===============================  ==========================
+``design``                    rot_interfaces/Design (latched)  the evaluated design, first
+                                                               message of each evaluation
 ``robot_description``         std_msgs/String (latched)        the design's URDF
 ``odom``                      nav_msgs/Odometry                base pose in ``odom``;
                                                                twist in ``base_link``
@@ -13,6 +15,8 @@ topic                         type                             content
                                                                rates, specific force
 ``wheel_forces/<wheel>``      geometry_msgs/WrenchStamped      ground force on the wheel,
                                                                ``odom`` axes [N]
+``contact_forces``            visualization_msgs/MarkerArray   the same forces as arrows
+                                                               from the contact points
 ``tf``                        tf2_msgs/TFMessage               ``odom`` -> ``base_link``
                                                                and the moving joints
 ``tf_static`` (latched)       tf2_msgs/TFMessage               the fixed joints
@@ -22,23 +26,30 @@ topic                         type                             content
 
 Header stamps are the run's start time plus the simulated time of the sample, so the
 messages of a run are spaced by simulated time whatever the speed of the simulation.
+
+A recorder (:mod:`rot_ros.recorder_node`) subscribes to a topic a moment after its
+publisher appears; :meth:`RoverTelemetry.wait_for_recorder` holds a run until it has, so
+that the recording misses none of the run's first messages.
 """
 
 from __future__ import annotations
 
 import math
+import time
 
 import numpy as np
-from geometry_msgs.msg import TransformStamped, WrenchStamped
+from geometry_msgs.msg import Point, TransformStamped, WrenchStamped
 from nav_msgs.msg import Odometry
 from rclpy.node import Node
 from rclpy.publisher import Publisher
 from sensor_msgs.msg import Imu, JointState
 from std_msgs.msg import String
 from tf2_msgs.msg import TFMessage
-from visualization_msgs.msg import MarkerArray
+from visualization_msgs.msg import Marker, MarkerArray
 
-from rot_ros.ros import qos
+from rot_interfaces.msg import Design
+from rot_ros.record.topics import RECORDER_NAME
+from rot_ros.ros import names, qos
 from rot_ros.ros.convert import time_msg
 from rot_ros.ros.frames import FrameTree, Transform, quaternion_conjugate, rotate_vector
 from rot_ros.ros.markers import delete_all, rut_grid_marker, rut_track_markers, terrain_marker
@@ -54,6 +65,11 @@ TRACK_SPACING = 0.02
 """Distance [m] a wheel moves between two points of its rut line."""
 RUTS_PERIOD = 1.0
 """Simulated time [s] between two rut markers at least (they grow with the run)."""
+FORCE_ARROW_SCALE = 0.002
+"""Length [m] of a contact force arrow per newton."""
+FORCE_COLOR = (0.9, 0.15, 0.1, 1.0)
+TELEMETRY_DEPTH = 100
+"""Samples kept per telemetry publisher for a subscriber that lags (e.g. a recorder)."""
 
 
 def _transform_msg(transform: Transform, stamp) -> TransformStamped:
@@ -67,6 +83,23 @@ def _transform_msg(transform: Transform, stamp) -> TransformStamped:
     (msg.transform.rotation.x, msg.transform.rotation.y, msg.transform.rotation.z,
      msg.transform.rotation.w) = (float(q[0]), float(q[1]), float(q[2]), float(q[3]))
     return msg
+
+
+def _force_arrows(points: np.ndarray, forces: np.ndarray, stamp) -> MarkerArray:
+    """One arrow per wheel, from its contact point along its ground force."""
+    markers = []
+    for index, (point, force) in enumerate(zip(points, forces, strict=True)):
+        marker = Marker(ns="contact_forces", id=index, type=Marker.ARROW, action=Marker.ADD)
+        marker.header.stamp = stamp
+        marker.header.frame_id = WORLD_FRAME
+        marker.pose.orientation.w = 1.0
+        marker.scale.x, marker.scale.y, marker.scale.z = 0.02, 0.04, 0.05
+        marker.color.r, marker.color.g, marker.color.b, marker.color.a = FORCE_COLOR
+        end = point + FORCE_ARROW_SCALE * force
+        marker.points = [Point(x=float(point[0]), y=float(point[1]), z=float(point[2])),
+                         Point(x=float(end[0]), y=float(end[1]), z=float(end[2]))]
+        markers.append(marker)
+    return MarkerArray(markers=markers)
 
 
 def _listened(publisher: Publisher) -> bool:
@@ -103,15 +136,18 @@ class RoverTelemetry:
         self.namespace = namespace.rstrip("/")
         self.period = 1.0 / rate_hz if rate_hz > 0.0 else math.inf
         topic = self._topic
+        self._design = node.create_publisher(Design, topic("design"), qos.latched())
         self._description = node.create_publisher(String, topic("robot_description"),
                                                   qos.latched())
         self._tf_static = node.create_publisher(TFMessage, topic("tf_static"), qos.latched())
         self._terrain = node.create_publisher(MarkerArray, topic("terrain"), qos.latched())
-        self._odom = node.create_publisher(Odometry, topic("odom"), qos.telemetry())
-        self._joints = node.create_publisher(JointState, topic("joint_states"), qos.telemetry())
-        self._imu = node.create_publisher(Imu, topic("imu"), qos.telemetry())
-        self._tf = node.create_publisher(TFMessage, topic("tf"), qos.telemetry(100))
-        self._ruts = node.create_publisher(MarkerArray, topic("ruts"), qos.telemetry(2))
+        sampled = qos.telemetry(TELEMETRY_DEPTH)
+        self._odom = node.create_publisher(Odometry, topic("odom"), sampled)
+        self._joints = node.create_publisher(JointState, topic("joint_states"), sampled)
+        self._imu = node.create_publisher(Imu, topic("imu"), sampled)
+        self._tf = node.create_publisher(TFMessage, topic("tf"), sampled)
+        self._forces = node.create_publisher(MarkerArray, topic("contact_forces"), sampled)
+        self._ruts = node.create_publisher(MarkerArray, topic("ruts"), qos.telemetry(10))
         self._wheel_publishers: dict[str, Publisher] = {}
         self._frames: FrameTree | None = None
         self._wheels: list[str] = []
@@ -126,26 +162,61 @@ class RoverTelemetry:
     def _topic(self, name: str) -> str:
         return f"{self.namespace}/{name}"
 
+    def _publishers(self) -> list[Publisher]:
+        return [self._design, self._description, self._tf_static, self._terrain, self._odom,
+                self._joints, self._imu, self._tf, self._forces, self._ruts,
+                *self._wheel_publishers.values()]
+
     def watched(self) -> bool:
         """Whether anyone listens to any telemetry topic (else a run can skip telemetry)."""
-        publishers = [self._description, self._tf_static, self._terrain, self._odom,
-                      self._joints, self._imu, self._tf, self._ruts,
-                      *self._wheel_publishers.values()]
-        return any(_listened(p) for p in publishers)
+        return any(_listened(p) for p in self._publishers())
+
+    def prepare(self, model: RoverModel) -> None:
+        """Create the wheel force publishers of a rover (before :meth:`wait_for_recorder`)."""
+        for wheel in model.wheels:
+            if wheel.name not in self._wheel_publishers:
+                self._wheel_publishers[wheel.name] = self.node.create_publisher(
+                    WrenchStamped, self._topic(f"wheel_forces/{wheel.name}"),
+                    qos.telemetry(TELEMETRY_DEPTH))
+
+    def recorder_present(self) -> bool:
+        """Whether a recorder node is on the graph."""
+        return (RECORDER_NAME, names.ROOT) in self.node.get_node_names_and_namespaces()
+
+    def wait_for_recorder(self, timeout: float) -> bool:
+        """Wait until a recorder on the graph listens to every telemetry topic.
+
+        Returns at once when no recorder is on the graph.
+
+        Args:
+            timeout: Longest wait [s].
+
+        Returns:
+            Whether every telemetry publisher has a subscriber (or no recorder is there).
+        """
+        if not self.recorder_present():
+            return True
+        deadline = time.monotonic() + timeout
+        while not all(_listened(p) for p in self._publishers()):
+            if time.monotonic() >= deadline:
+                return False
+            time.sleep(0.02)
+        return True
 
     def wants_terrain(self) -> bool:
         """Whether anyone listens to the terrain (building its mesh takes a while)."""
         return self._terrain.get_subscription_count() > 0
 
     def begin(self, model: RoverModel, relief: Relief | None, *, soft: bool,
-              origin_time: float) -> None:
-        """Start a run: publish the URDF, static frames and terrain (latched).
+              origin_time: float, design: Design | None = None) -> None:
+        """Start a run: publish the design, URDF, static frames and terrain (latched).
 
         Args:
             model: The rover of the run.
             relief: Its terrain, or None to leave the terrain topic as it is.
             soft: Deformable ground (terrain colour, ruts).
             origin_time: Stamp [s] of simulated time zero.
+            design: The evaluated design (opens the run's telemetry in a recording).
         """
         self._frames = FrameTree(model.urdf)
         self._wheels = [w.name for w in model.wheels]
@@ -156,11 +227,10 @@ class RoverTelemetry:
         self._previous = None
         self._acceleration = np.zeros(3)
         self._tracks = [[] for _ in self._wheels]
-        for name in self._wheels:
-            if name not in self._wheel_publishers:
-                self._wheel_publishers[name] = self.node.create_publisher(
-                    WrenchStamped, self._topic(f"wheel_forces/{name}"), qos.telemetry())
+        self.prepare(model)
         stamp = time_msg(origin_time)
+        if design is not None:
+            self._design.publish(design)
         self._description.publish(String(data=model.urdf))
         zeros = np.zeros(len(self._frames.joints))
         self._tf_static.publish(TFMessage(transforms=[
@@ -253,6 +323,10 @@ class RoverTelemetry:
                 wrench.header.frame_id = WORLD_FRAME
                 _set_vector(wrench.wrench.force, force)
                 publisher.publish(wrench)
+
+        if _listened(self._forces):
+            self._forces.publish(_force_arrows(sample.contact_points, sample.wheel_forces,
+                                               stamp))
 
         if _listened(self._tf):
             base = Transform(WORLD_FRAME, frames.root, position, orientation)

@@ -10,9 +10,10 @@ from __future__ import annotations
 import functools
 import os
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from rot_ros.config import Fields, read_yaml_mapping
-from rot_ros.errors import ConfigError, UnknownNameError
+from rot_ros.errors import ConfigError, RotError, UnknownNameError
 from rot_ros.objectives import OBJECTIVES
 from rot_ros.paths import share_folder
 from rot_ros.scenario.model import (
@@ -25,6 +26,9 @@ from rot_ros.scenario.model import (
     TerrainType,
     TiltSpec,
 )
+
+if TYPE_CHECKING:  # the terrain package loads only when components are checked
+    from rot_ros.terrain import ComponentsDB
 
 SCENARIOS_PATH_ENV = "ROT_SCENARIOS_PATH"
 RELIEF_GENERATORS = ("flat", "undulating", "staggered_steps", "ramp", "file")
@@ -83,6 +87,34 @@ def load_scenario(name: str | Path) -> Scenario:
     if text.upper() not in files:
         raise UnknownNameError("scenario", text, list(files))
     return parse_scenario(files[text.upper()])
+
+
+def check_components(scenario: Scenario, components: ComponentsDB) -> None:
+    """Resolve every terrain component a scenario names, before anything is simulated.
+
+    Names resolve inside the components folders only (no ``..``, no absolute paths, no
+    links leading out; see :meth:`~rot_ros.terrain.ComponentsDB.resolve`).
+
+    Args:
+        scenario: The scenario.
+        components: The database the simulator will use.
+
+    Raises:
+        ConfigError: A component is refused, missing, or of the wrong kind.
+    """
+    from rot_ros.terrain.components import component_kind
+
+    wanted = [(o.mesh, "mesh") for o in scenario.obstacles if o.mesh is not None]
+    if scenario.relief.component is not None:
+        wanted.insert(0, (scenario.relief.component, "relief"))
+    for name, kind in wanted:
+        try:
+            path = components.resolve(name)
+        except RotError as error:
+            raise ConfigError(f"{scenario.source or scenario.id}: {error}") from None
+        if (component_kind(path.name) == "relief") != (kind == "relief"):
+            raise ConfigError(f"{scenario.source or scenario.id}: component {name!r} is not "
+                              f"a {kind} file")
 
 
 def parse_scenario(path: Path) -> Scenario:

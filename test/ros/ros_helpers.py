@@ -82,8 +82,8 @@ def write_study(path: Path, scenarios: list[str], *, population: int = 4, genera
 
 
 def evaluate_goal(scenario: str, design_id: str = "nominal", concept: str = "exomars",
-                  parameters: dict[str, float] | None = None):
-    """An Evaluate goal for a design (nominal when no parameters)."""
+                  parameters: dict[str, float] | None = None, *, telemetry: bool = False):
+    """An Evaluate goal for a design (nominal when no parameters), with or without telemetry."""
     from rot_interfaces.action import Evaluate
     from rot_interfaces.msg import Design
 
@@ -91,7 +91,7 @@ def evaluate_goal(scenario: str, design_id: str = "nominal", concept: str = "exo
     return Evaluate.Goal(design=Design(id=design_id, generation=0, concept=concept,
                                        parameter_names=list(values),
                                        parameter_values=list(values.values())),
-                         scenario=scenario)
+                         scenario=scenario, telemetry=telemetry)
 
 
 def run_goal(ros: RosHarness, client, goal, timeout: float = 120.0):

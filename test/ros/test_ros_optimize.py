@@ -122,7 +122,8 @@ def test_same_pareto_with_one_and_two_workers_and_in_process(small_study, tmp_pa
 
 def test_a_dead_worker_s_job_is_dispatched_again(tmp_path, processes, ros) -> None:
     """Two workers of C; one is killed while it simulates; the run still completes."""
-    study = write_study(tmp_path / "c_only.yaml", ["C"], population=12, generations=1, seed=2)
+    # long enough generations that the kill lands inside one, whatever the machine's speed
+    study = write_study(tmp_path / "c_only.yaml", ["C"], population=30, generations=2, seed=2)
     out = tmp_path / "out"
     heartbeats: list[WorkerStatus] = []
     subscription = ros.node.create_subscription(WorkerStatus, names.WORKERS_TOPIC,
@@ -131,11 +132,15 @@ def test_a_dead_worker_s_job_is_dispatched_again(tmp_path, processes, ros) -> No
     try:
         workers = [processes.start(f"sim_C_w{k}", node_command("rot_ros.sim_node", {
             "scenario": "C", "worker": k, "heartbeat_period_s": 0.5})) for k in (0, 1)]
-        optimizer = processes.start("optimizer", node_command("rot_ros.optimizer_node", {
-            "study": str(study), "out": str(out), "heartbeat_timeout_s": 2.0}))
+
         def latest_state(worker: int) -> str:
             states = [h.state for h in heartbeats if h.worker == worker and h.scenario == "C"]
             return states[-1] if states else ""
+
+        # both workers are up before the study starts, so both get jobs
+        ros.wait_for(lambda: latest_state(0) and latest_state(1), 60.0, "both workers")
+        optimizer = processes.start("optimizer", node_command("rot_ros.optimizer_node", {
+            "study": str(study), "out": str(out), "heartbeat_timeout_s": 2.0}))
 
         # kill worker 0 in the middle of a simulation after the nominal's
         ros.wait_for(lambda: (out / "checkpoint.json").is_file()
@@ -147,7 +152,7 @@ def test_a_dead_worker_s_job_is_dispatched_again(tmp_path, processes, ros) -> No
         ros.node.destroy_subscription(subscription)
         processes.stop(processes.processes[started:])  # the next test gets a clean domain
     summary = json.loads((out / "summary.json").read_text())
-    assert summary["done"] and summary["evaluations"] == 13
+    assert summary["done"] and summary["evaluations"] == 1 + 30 * 2
     assert summary["retried"] >= 1
     assert "is gone" in log_text(optimizer.log_path)
 

@@ -138,7 +138,7 @@ def test_telemetry_is_namespaced_by_scenario_and_worker(ros, sim) -> None:
     ]
     try:
         time.sleep(1.0)  # let the sim node match the new subscriptions
-        _, response = run_goal(ros, client, evaluate_goal(SCENARIO, "watched"))
+        _, response = run_goal(ros, client, evaluate_goal(SCENARIO, "watched", telemetry=True))
         sim_time = response.result.result.sim_time
         ros.wait_for(lambda: len(odom) >= 0.8 * 10.0 * sim_time, 10.0, "odometry at 10 Hz")
         assert odom[-1].pose.pose.position.x > odom[0].pose.pose.position.x + 0.5

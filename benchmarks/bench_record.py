@@ -1,0 +1,176 @@
+"""Cost and size of recording a study: recorder overhead and MCAP megabytes per evaluation.
+
+Run ``python benchmarks/bench_record.py`` for a short report, ``--json`` for one JSON object,
+``--skip-demo`` to leave out the demo study (17 designs x 7 scenarios, a few minutes).
+
+The same small study (scenarios C, D, F; 6 designs x 2 generations after the nominal) runs
+through a node graph of its own (one sim node per scenario, the optimizer, and the
+recorder or not):
+
+- *overhead*: the study's wall time (``summary.json`` ``wall_time_s``: from the first
+  dispatch to the end) without a recorder, with the recorder and telemetry ``none``
+  (designs, results, heartbeats), and with the recorder and the default ``nominal+best``
+  (also the nominal's telemetry and the replays of the selected optimum, which are extra
+  simulations: their share of the study is reported apart);
+- *size*: the MCAP bytes of each telemetry policy, per counted evaluation, and per
+  evaluation with telemetry;
+- *demo*: the MCAP of the demo study (``make demo``) with the default policy.
+
+Wall times are medians of ``--repeats`` interleaved runs: a study of a few seconds on a
+shared machine is noisy.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import random
+import statistics
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import yaml
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+from rot_ros.record.inspect import describe
+from rot_ros.ros.processes import ProcessGroup, graph_environment, node_command
+
+ROOT = Path(__file__).resolve().parents[1]
+OVERHEAD_TARGET = 0.05
+DEMO_TARGET_MB = 200.0
+SCENARIOS = ["C", "D", "F"]
+MB = 1e6
+
+
+def write_study(path: Path) -> Path:
+    """The small ExoMars study of the overhead and size figures."""
+    path.write_text(yaml.safe_dump({
+        "name": "bench_record", "rover": "exomars",
+        "parameters": {"wheel_radius": {"low": 0.11, "high": 0.14},
+                       "vehicle_track": {"low": 0.9, "high": 1.1}},
+        "scenarios": SCENARIOS, "population": 6, "generations": 2, "seed": 4}),
+        encoding="utf-8")
+    return path
+
+
+def run_graph(study: Path, scenarios: list[str], out: Path, *, record: bool,
+              policy: str) -> dict:
+    """Run a study over its own graph; return its timing, evaluations and MCAP size."""
+    env = graph_environment(random.randint(110, 200))
+    started = time.monotonic()
+    with ProcessGroup(env, out / "logs") as group:
+        for scenario in scenarios:
+            group.start(f"sim_{scenario}", node_command("rot_ros.sim_node", {
+                "scenario": scenario, "worker": 0}))
+        if record:
+            group.start("recorder", node_command("rot_ros.recorder_node", {
+                "out": str(out / "run.mcap"), "study": str(study), "telemetry": policy}))
+        optimizer = group.start("optimizer", node_command("rot_ros.optimizer_node", {
+            "study": str(study), "out": str(out), "telemetry": policy, "record": record}))
+        if optimizer.popen.wait(timeout=3600.0) != 0:
+            raise RuntimeError(f"the optimizer failed; see {optimizer.log_path}")
+    summary = json.loads((out / "summary.json").read_text(encoding="utf-8"))
+    figures = {"wall_time_s": summary["wall_time_s"],
+               "graph_time_s": time.monotonic() - started,
+               "evaluations": summary["evaluations"]}
+    if record:
+        info = describe(out / "run.mcap")
+        figures["mcap_bytes"] = info.size_bytes
+        figures["messages"] = info.messages
+        figures["telemetry_evaluations"] = sum(
+            t.messages for t in info.topics if t.topic.endswith("/design")
+            and t.topic.startswith("/rot/sim/"))
+    return figures
+
+
+CONFIGURATIONS = {"no_recorder": (False, "none"), "recorder_none": (True, "none"),
+                  "recorder_nominal+best": (True, "nominal+best"),
+                  "recorder_all": (True, "all")}
+
+
+def bench(skip_demo: bool, repeats: int) -> dict:
+    """Every figure of the module docstring; wall times are medians over ``repeats`` runs
+    of each configuration, interleaved (the load of the machine drifts)."""
+    with tempfile.TemporaryDirectory(prefix="bench_record_") as folder:
+        base = Path(folder)
+        study = write_study(base / "study.yaml")
+        trials: dict[str, list[dict]] = {name: [] for name in CONFIGURATIONS}
+        for repeat in range(repeats):
+            for name, (record, policy) in CONFIGURATIONS.items():
+                trials[name].append(run_graph(study, SCENARIOS, base / f"{name}_{repeat}",
+                                              record=record, policy=policy))
+        runs = {name: {**runs_[-1], "wall_time_s": statistics.median(
+                    r["wall_time_s"] for r in runs_),
+                       "wall_times_s": [r["wall_time_s"] for r in runs_]}
+                for name, runs_ in trials.items()}
+        plain = runs["no_recorder"]["wall_time_s"]
+        none_bytes = runs["recorder_none"]["mcap_bytes"]
+        sizes = {}
+        for policy in ("none", "nominal+best", "all"):
+            run = runs[f"recorder_{policy}"]
+            telemetered = run["telemetry_evaluations"]
+            sizes[policy] = {
+                "mcap_mb": run["mcap_bytes"] / MB,
+                "mb_per_evaluation": run["mcap_bytes"] / MB / run["evaluations"],
+                "telemetry_evaluations": telemetered,
+                "mb_per_telemetry_evaluation": (run["mcap_bytes"] - none_bytes) / MB
+                / telemetered if telemetered else 0.0,
+            }
+        designs = runs["no_recorder"]["evaluations"] // len(SCENARIOS)
+        result = {
+            "study": {"scenarios": SCENARIOS, "designs": designs,
+                      "evaluations": runs["no_recorder"]["evaluations"]},
+            "runs": runs,
+            "overhead": {
+                "recorder_only": runs["recorder_none"]["wall_time_s"] / plain - 1.0,
+                "default_policy": runs["recorder_nominal+best"]["wall_time_s"] / plain - 1.0,
+                "replay_share_of_evaluations": 1.0 / designs,
+                "target": OVERHEAD_TARGET,
+            },
+            "size": sizes,
+        }
+        if not skip_demo:
+            demo_study = ROOT / "scenarios" / "studies" / "demo.yaml"
+            demo_scenarios = yaml.safe_load(demo_study.read_text(encoding="utf-8"))["scenarios"]
+            demo = run_graph(demo_study, demo_scenarios, base / "demo", record=True,
+                             policy="nominal+best")
+            result["demo"] = {"mcap_mb": demo["mcap_bytes"] / MB,
+                              "evaluations": demo["evaluations"],
+                              "wall_time_s": demo["wall_time_s"],
+                              "target_mb": DEMO_TARGET_MB}
+        return result
+
+
+def main() -> int:
+    """Run the benchmark and print the report."""
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--json", action="store_true", help="print one JSON object")
+    parser.add_argument("--skip-demo", action="store_true", help="do not run the demo study")
+    parser.add_argument("--repeats", type=int, default=3,
+                        help="runs of each configuration (default 3)")
+    args = parser.parse_args()
+    result = bench(args.skip_demo, max(args.repeats, 1))
+    if args.json:
+        print(json.dumps(result, indent=2))
+        return 0
+    overhead = result["overhead"]
+    print(f"study {result['study']}: recorder alone {overhead['recorder_only']:+.1%}, "
+          f"recorder + nominal+best {overhead['default_policy']:+.1%} (replays are "
+          f"{overhead['replay_share_of_evaluations']:.1%} more simulations); target "
+          f"<= {OVERHEAD_TARGET:.0%}")
+    for policy, size in result["size"].items():
+        print(f"  {policy:<13} {size['mcap_mb']:7.2f} MB, {size['mb_per_evaluation']:.3f} MB "
+              f"per evaluation, {size['mb_per_telemetry_evaluation']:.3f} MB per evaluation "
+              f"with telemetry ({size['telemetry_evaluations']})")
+    if "demo" in result:
+        demo = result["demo"]
+        print(f"demo study: {demo['mcap_mb']:.1f} MB for {demo['evaluations']} evaluations "
+              f"(target < {DEMO_TARGET_MB:g} MB)")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

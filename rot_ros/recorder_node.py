@@ -1,0 +1,262 @@
+"""``recorder_node``: writes every topic of a run into one MCAP file, as rosbag2 does.
+
+Run with ``ros2 run rot_ros recorder_node --ros-args -p out:=run.mcap`` (or ``python -m
+rot_ros.recorder_node ...``); ``rot optimize`` starts it with ``out:=DIR/run.mcap``. The
+node polls the graph for topics below ``/rot`` (:func:`rot_ros.record.topics.recorded`)
+and subscribes to each one as soon as it has a publisher, with a QoS the publishers are
+compatible with: transient-local when they all are (so it receives their history, e.g. the
+designs of a run it joined late), reliable when they all are. Messages are taken
+serialized (no deserialisation) and written as they are, with receive and publish times,
+by :class:`rot_ros.record.writer.RunWriter`.
+
+Parameters: ``out`` (file, or a folder to get ``run.mcap``), ``study`` and ``telemetry``
+(for the ``rot_ros`` metadata record), ``discovery_period_s``, ``flush_period_s``,
+``parent_pid``. On Ctrl-C, SIGTERM or the parent's end, the node takes what is still
+queued, then writes the summary and indexes. An existing file is kept as
+``<name>.<k>.mcap``.
+"""
+
+from __future__ import annotations
+
+import importlib
+import signal
+import sys
+import time
+import traceback
+from collections.abc import Callable, Sequence
+from pathlib import Path
+
+import rclpy
+from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
+from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.signals import SignalHandlerOptions
+from rclpy.task import Future
+
+from rot_ros.errors import ConfigError, RotError
+from rot_ros.record.metadata import (
+    DEFAULT_TELEMETRY_POLICY,
+    RECORD_NAME,
+    TELEMETRY_POLICIES,
+    run_metadata,
+)
+from rot_ros.record.qos import OfferedQos, qos_yaml
+from rot_ros.record.schema import DefinitionError
+from rot_ros.record.topics import RECORDER_NAME, recorded
+from rot_ros.record.writer import RunWriter
+from rot_ros.ros import names, qos
+from rot_ros.ros.parameters import declare_float, declare_int, declare_string
+from rot_ros.ros.spin import watch_parent
+
+DEFAULT_FILE = "run.mcap"
+TELEMETRY_DEPTH = 1000
+"""Samples a volatile topic's subscription queues before it drops the oldest."""
+DRAIN_IDLE = 0.3
+"""At shutdown, stop taking messages once none came for this long [s]..."""
+DRAIN_LIMIT = 2.0
+"""...or after this long [s] in any case."""
+
+
+def output_path(out: str) -> Path:
+    """The MCAP file of the ``out`` parameter: itself, or ``out/run.mcap`` for a folder."""
+    path = Path(out)
+    return path if path.suffix == ".mcap" else path / DEFAULT_FILE
+
+
+def keep_previous(path: Path) -> Path | None:
+    """Rename an existing recording to ``<stem>.<k>.mcap`` (first free k); return the name."""
+    if not path.exists():
+        return None
+    k = 1
+    while (kept := path.with_name(f"{path.stem}.{k}{path.suffix}")).exists():
+        k += 1
+    path.rename(kept)
+    return kept
+
+
+def offered(profile: QoSProfile) -> OfferedQos:
+    """The rosbag2 view of a publisher's QoS."""
+    return OfferedQos(
+        history=int(profile.history), depth=int(profile.depth),
+        reliability=int(profile.reliability), durability=int(profile.durability),
+        liveliness=int(profile.liveliness), deadline_ns=profile.deadline.nanoseconds,
+        lifespan_ns=profile.lifespan.nanoseconds,
+        liveliness_lease_ns=profile.liveliness_lease_duration.nanoseconds,
+        avoid_ros_namespace_conventions=bool(profile.avoid_ros_namespace_conventions))
+
+
+def subscription_qos(profiles: Sequence[OfferedQos]) -> QoSProfile:
+    """A QoS every publisher of a topic is compatible with, keeping what they keep."""
+    latched = bool(profiles) and all(p.latched for p in profiles)
+    reliable = bool(profiles) and all(p.reliability == int(ReliabilityPolicy.RELIABLE)
+                                      for p in profiles)
+    return QoSProfile(
+        history=HistoryPolicy.KEEP_LAST, depth=qos.LOG_DEPTH if latched else TELEMETRY_DEPTH,
+        reliability=ReliabilityPolicy.RELIABLE if reliable else ReliabilityPolicy.BEST_EFFORT,
+        durability=DurabilityPolicy.TRANSIENT_LOCAL if latched else DurabilityPolicy.VOLATILE)
+
+
+class RecorderNode(Node):
+    """Records the run's topics (see the module docstring)."""
+
+    def __init__(self) -> None:
+        super().__init__(RECORDER_NAME, namespace=names.ROOT)
+        out = declare_string(self, "out", DEFAULT_FILE,
+                             "MCAP file to write, or a folder (gets run.mcap)")
+        study = declare_string(self, "study", "", "study file of the run (metadata record)")
+        policy = declare_string(self, "telemetry", DEFAULT_TELEMETRY_POLICY,
+                                "telemetry policy of the run (metadata record)",
+                                choices=TELEMETRY_POLICIES)
+        discovery = declare_float(self, "discovery_period_s", 0.25,
+                                  "seconds between two looks for new topics", positive=True)
+        flush = declare_float(self, "flush_period_s", 1.0,
+                              "seconds between two flushes to disk (what a SIGKILL loses)",
+                              positive=True)
+        parent_pid = declare_int(self, "parent_pid", 0,
+                                 "shut down when this process is no longer the parent (0: "
+                                 "never)", high=2**31 - 1)
+        metadata = run_metadata(study, policy)
+        self.path = output_path(out)
+        try:
+            self.path.parent.mkdir(parents=True, exist_ok=True)
+            kept = keep_previous(self.path)
+        except OSError as error:
+            raise ConfigError(f"parameter 'out': cannot use {self.path}: {error}") from None
+        if kept is not None:
+            self.get_logger().warning(f"kept the previous recording as {kept}")
+        self.writer = RunWriter(self.path)
+        self.writer.add_metadata(RECORD_NAME, metadata)
+        self.finished = Future()
+        self.received = 0
+        self._ignored: set[str] = set()
+        self._recorded: dict[str, object] = {}
+        self._group = MutuallyExclusiveCallbackGroup()
+        self.create_timer(discovery, self.discover, callback_group=self._group)
+        self.create_timer(flush, self.writer.flush, callback_group=self._group)
+        watch_parent(self, parent_pid, self._finish, callback_group=self._group)
+        self.get_logger().info(f"recording /rot topics into {self.path}")
+
+    def discover(self) -> None:
+        """Subscribe to the recorded topics that appeared since the last look."""
+        for topic, types in self.get_topic_names_and_types():
+            if topic in self._recorded or topic in self._ignored or not recorded(topic):
+                continue
+            publishers = self.get_publishers_info_by_topic(topic)
+            if not publishers or len(types) != 1:
+                continue
+            profiles = [offered(p.qos_profile) for p in publishers]
+            try:
+                message_type = message_class(types[0])
+                channel = self.writer.add_channel(topic, types[0], qos_yaml(profiles),
+                                                  _type_hash(publishers[0]))
+            except (DefinitionError, AttributeError, ModuleNotFoundError, ValueError) as error:
+                self._ignored.add(topic)
+                self.get_logger().warning(f"not recording {topic} ({types[0]}): {error}")
+                continue
+            self._recorded[topic] = self.create_subscription(
+                message_type, topic, self._writer_of(channel), subscription_qos(profiles),
+                raw=True, callback_group=self._group)
+
+    def _writer_of(self, channel: int) -> Callable[[bytes, dict], None]:
+        writer = self.writer
+
+        def write(data: bytes, info: dict) -> None:
+            received = info.get("received_timestamp") or time.time_ns()
+            writer.write(channel, data, received, info.get("source_timestamp") or received)
+            self.received += 1
+
+        return write
+
+    def drain(self, executor: SingleThreadedExecutor) -> None:
+        """Take the messages still queued (they were sent before the end)."""
+        deadline = time.monotonic() + DRAIN_LIMIT
+        quiet_since = time.monotonic()
+        while time.monotonic() < deadline and time.monotonic() - quiet_since < DRAIN_IDLE:
+            before = self.received
+            executor.spin_once(timeout_sec=0.05)
+            if self.received != before:
+                quiet_since = time.monotonic()
+
+    def _finish(self) -> None:
+        if not self.finished.done():
+            self.finished.set_result(0)
+
+    def close(self) -> None:
+        """Write the summary and indexes."""
+        self.writer.close()
+        self.get_logger().info(f"{self.writer.messages} messages in {self.path}")
+
+
+def message_class(type_name: str) -> type:
+    """The Python class of a ``pkg/msg/Type`` (its package must be installed).
+
+    Raises:
+        ValueError: Not a message type name.
+        ModuleNotFoundError, AttributeError: The type is not installed.
+    """
+    package, kind, name = type_name.split("/") if type_name.count("/") == 2 else ("", "", "")
+    if kind != "msg" or not package or not name:
+        raise ValueError(f"{type_name!r} is not a message type")
+    return getattr(importlib.import_module(f"{package}.msg"), name)
+
+
+def _type_hash(publisher: object) -> str:
+    """The RIHS01 type hash a publisher announces ("" when unknown)."""
+    value = getattr(publisher, "topic_type_hash", "")
+    return value if isinstance(value, str) else str(value or "")
+
+
+def _interrupt(signum: int, frame: object) -> None:
+    raise KeyboardInterrupt
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point of ``recorder_node``.
+
+    Returns:
+        0 when stopped (Ctrl-C, SIGTERM, parent gone), 2 on bad parameters, 1 on failure.
+    """
+    rclpy.init(args=list(sys.argv if argv is None else argv),
+               signal_handler_options=SignalHandlerOptions.NO)
+    signal.signal(signal.SIGINT, _interrupt)
+    signal.signal(signal.SIGTERM, _interrupt)
+    # one thread: every callback writes into the same file anyway
+    executor = SingleThreadedExecutor()
+    node = None
+    code = 0
+    try:
+        node = RecorderNode()
+        executor.add_node(node)
+        executor.spin_until_future_complete(node.finished)
+    except RotError as error:
+        print(f"recorder_node: error: {error}", file=sys.stderr)
+        code = 2
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    except Exception:
+        traceback.print_exc()
+        code = 1
+    finally:
+        if node is not None:
+            try:
+                node.drain(executor)
+            except (KeyboardInterrupt, ExternalShutdownException):
+                pass  # a second Ctrl-C: close at once
+            except Exception as error:  # still write the summary of what was received
+                print(f"recorder_node: error while draining: {error}", file=sys.stderr)
+                code = 1
+            try:
+                node.close()
+            except Exception as error:  # the exit code must tell the file is damaged
+                print(f"recorder_node: error while closing: {error}", file=sys.stderr)
+                code = 1
+        executor.shutdown(timeout_sec=2.0)
+        if node is not None:
+            node.destroy_node()
+        rclpy.try_shutdown()
+    return code
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,72 @@
+"""The shipped Foxglove layout names topics and fields that recordings really have."""
+
+from __future__ import annotations
+
+import json
+import re
+from pathlib import Path
+
+from rot_ros.record.topics import replay_topic
+
+ROOT = Path(__file__).parents[2]
+LAYOUT = ROOT / "share" / "foxglove" / "layout.json"
+
+
+def layout() -> dict:
+    return json.loads(LAYOUT.read_text(encoding="utf-8"))
+
+
+def fields(message: str) -> set[str]:
+    text = (ROOT / "rot_interfaces" / "msg" / f"{message}.msg").read_text(encoding="utf-8")
+    return {line.split()[1] for line in text.splitlines()
+            if line.strip() and not line.startswith("#") and "=" not in line}
+
+
+def panels(node: object) -> list[str]:
+    if isinstance(node, str):
+        return [node]
+    assert isinstance(node, dict)
+    return panels(node["first"]) + panels(node["second"])
+
+
+def test_every_panel_of_the_tree_is_configured_and_vice_versa() -> None:
+    data = layout()
+    assert sorted(panels(data["layout"])) == sorted(data["configById"])
+    kinds = {panel.split("!")[0] for panel in data["configById"]}
+    assert {"3D", "Plot", "RawMessages"} <= kinds
+
+
+def test_3d_panel_shows_the_rover_of_an_extract() -> None:
+    panel = layout()["configById"]["3D!rover"]
+    urdf = [layer for layer in panel["layers"].values() if layer["layerId"] == "foxglove.Urdf"]
+    assert urdf and urdf[0]["sourceType"] == "topic"
+    assert urdf[0]["topic"] == replay_topic("robot_description")
+    assert panel["followTf"] == "base_link"
+    for relative in ("terrain", "ruts", "contact_forces"):
+        assert panel["topics"][replay_topic(relative)]["visible"]
+
+
+def test_plot_paths_name_fields_of_the_run_topics() -> None:
+    known = {"/rot/generations": fields("GenerationSummary"),
+             "/rot/results": fields("EvaluationResult")}
+    path = re.compile(r"^(/[a-z_/]+)(\{[^}]*\})*\.([a-z_]+)")
+    pareto = None
+    for name, config in layout()["configById"].items():
+        if not name.startswith("Plot!"):
+            continue
+        values = [p["value"] for p in config["paths"]]
+        if config.get("xAxisVal") == "custom":
+            values.append(config["xAxisPath"]["value"])
+        for value in values:
+            topic, _, field = path.match(value).groups()
+            if topic in known:
+                assert field in known[topic], value
+        if config.get("xAxisVal") == "custom" and "/rot/results" in config["xAxisPath"]["value"]:
+            pareto = config
+    assert pareto is not None, "no Pareto scatter (Plot of /rot/results with a custom x-axis)"
+    assert all(p.get("showLine") is False for p in pareto["paths"])
+
+
+def test_setup_installs_the_layout_in_the_package_share() -> None:
+    setup = (ROOT / "setup.py").read_text(encoding="utf-8")
+    assert 'tree_data_files("share/foxglove", "foxglove")' in setup

@@ -1,0 +1,55 @@
+"""Fixtures of the reliability tests: a private ROS domain per module, processes that are
+always stopped, a node of the test process, and a fault-free reference run to compare
+faulty runs with."""
+
+from __future__ import annotations
+
+import os
+import random
+import sys
+from collections.abc import Iterator
+from pathlib import Path
+
+import pytest
+
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "ros"))  # ros_helpers
+
+
+def pytest_configure(config: pytest.Config) -> None:
+    config.addinivalue_line(
+        "markers", "slow: a long run (more than ~30 s); deselect with -m 'not slow'")
+
+
+@pytest.fixture(scope="module")
+def domain_id() -> int:
+    """A ROS domain of this test module only (other modules and runs use others)."""
+    return random.randint(102, 200)
+
+
+@pytest.fixture(scope="module")
+def graph_env(domain_id: int) -> dict[str, str]:
+    """Environment of the processes a test starts: private domain, localhost discovery."""
+    from rot_ros.ros.processes import graph_environment
+
+    return graph_environment(domain_id)
+
+
+@pytest.fixture(scope="module")
+def ros(domain_id: int) -> Iterator:
+    """The test process's node on the module's domain (localhost discovery)."""
+    pytest.importorskip("rclpy")
+    from ros_helpers import RosHarness
+
+    from rot_ros.ros.processes import DISCOVERY_RANGE_ENV
+
+    previous = os.environ.get(DISCOVERY_RANGE_ENV)
+    os.environ[DISCOVERY_RANGE_ENV] = "LOCALHOST"
+    harness = RosHarness(domain_id)
+    try:
+        yield harness
+    finally:
+        harness.close()
+        if previous is None:
+            os.environ.pop(DISCOVERY_RANGE_ENV, None)
+        else:
+            os.environ[DISCOVERY_RANGE_ENV] = previous

@@ -1,0 +1,241 @@
+"""The recorder node and ``rot optimize``'s DIR/run.mcap: decoded by rosbags and Foxglove's
+libraries, replayable extracts, and files that survive SIGINT and SIGKILL."""
+
+from __future__ import annotations
+
+import json
+import shutil
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+from mcap.reader import make_reader
+from mcap_ros2.decoder import DecoderFactory
+from ros_helpers import log_text, write_study
+from rosbags.rosbag2 import Reader
+from rosbags.typesys import Stores, get_types_from_msg, get_typestore
+from std_msgs.msg import String
+
+from rot_ros.optimize.selection import selected_optimum
+from rot_ros.record.inspect import describe
+from rot_ros.record.writer import RecordingError
+from rot_ros.ros import qos
+from rot_ros.ros.processes import node_command
+
+ROOT = Path(__file__).parents[2]
+ROT = [sys.executable, "-m", "rot_ros.cli"]
+DECODER = ROOT / "test" / "foxglove" / "decode.mjs"
+INSTALL_NODE_TOOLS = ROOT / "tools" / "install_node_tools.sh"
+SCENARIOS = ["C", "D"]
+
+
+def rot(args: list[str], env: dict[str, str], timeout: float = 300.0
+        ) -> subprocess.CompletedProcess:
+    return subprocess.run(ROT + args, env=env, capture_output=True, text=True, timeout=timeout)
+
+
+def typestore():
+    """rosbags' Jazzy types plus rot_interfaces, read from this repository's .msg files."""
+    store = get_typestore(Stores.ROS2_JAZZY)
+    for path in sorted((ROOT / "rot_interfaces" / "msg").glob("*.msg")):
+        store.register(get_types_from_msg(path.read_text(), f"rot_interfaces/msg/{path.stem}"))
+    return store
+
+
+def decoded_messages(path: Path) -> list[tuple[str, object, int, int]]:
+    """Every message as (topic, message, log time, publish time), decoded from the schemas
+    in the file (mcap_ros2)."""
+    with path.open("rb") as stream:
+        reader = make_reader(stream, decoder_factories=[DecoderFactory()])
+        return [(channel.topic, message, raw.log_time, raw.publish_time)
+                for _, channel, raw, message in reader.iter_decoded_messages()]
+
+
+@pytest.fixture(scope="module")
+def node_decoder() -> Path:
+    """test/foxglove/decode.mjs with its node_modules (skipped without node and npm)."""
+    if shutil.which("node") is None or shutil.which("npm") is None:
+        pytest.skip("node and npm are needed for the Foxglove decoder")
+    subprocess.run(["bash", str(INSTALL_NODE_TOOLS)], check=True, capture_output=True,
+                   timeout=600)
+    return DECODER
+
+
+def foxglove_decode(decoder: Path, path: Path) -> dict:
+    result = subprocess.run(["node", str(decoder), str(path)], capture_output=True, text=True,
+                            timeout=300)
+    assert result.returncode == 0, result.stderr
+    return json.loads(result.stdout)
+
+
+@pytest.fixture(scope="module")
+def run(tmp_path_factory, graph_env, domain_id) -> Path:
+    """A two-generation study over scenarios C and D, recorded (default telemetry policy)."""
+    folder = tmp_path_factory.mktemp("recorded")
+    study = write_study(folder / "recorded.yaml", SCENARIOS, population=4, generations=2,
+                        seed=5)
+    out = folder / "out"
+    result = rot(["optimize", str(study), "--out", str(out), "--domain-id", str(domain_id),
+                  "--quiet"], graph_env)
+    assert result.returncode == 0, result.stderr + log_text(out / "logs" / "recorder.log")
+    return out
+
+
+def test_every_message_decodes_with_rosbags_and_has_qos(run) -> None:
+    store = typestore()
+    types: dict[str, str] = {}
+    counts: dict[str, int] = {}
+    with Reader(run / "run.mcap") as bag:
+        for connection in bag.connections:
+            assert connection.ext.offered_qos_profiles, f"{connection.topic} has no QoS"
+            types[connection.topic] = connection.msgtype
+        for connection, _, raw in bag.messages():
+            store.deserialize_cdr(raw, connection.msgtype)
+            counts[connection.topic] = counts.get(connection.topic, 0) + 1
+    assert types["/rot/sim/C/w0/tf"] == "tf2_msgs/msg/TFMessage"
+    assert types["/rot/robot_description"] == "std_msgs/msg/String"
+    assert types["/rot/sim/D/w0/terrain"] == "visualization_msgs/msg/MarkerArray"
+    assert counts["/rot/designs"] == 9 and counts["/rot/results"] == 18
+    assert counts["/rot/generations"] == 3
+    # latched topics are latched in the recording, as `ros2 bag play` will publish them
+    info = {t.topic: t for t in describe(run / "run.mcap").topics}
+    assert info["/rot/results"].latched and info["/rot/sim/C/w0/terrain"].latched
+    assert not info["/rot/sim/C/w0/odom"].latched
+
+
+def test_every_message_decodes_with_foxglove_libraries(run, node_decoder) -> None:
+    report = foxglove_decode(node_decoder, run / "run.mcap")
+    assert report["errors"] == []
+    assert report["profile"] == "ros2"
+    assert report["decoded"] == report["messages"] == describe(run / "run.mcap").messages
+    assert all(topic["qos"] for topic in report["topics"].values())
+    assert set(report["metadata"]) == {"rosbag2", "rot_ros"}
+
+
+def test_the_recording_holds_what_the_contract_says(run) -> None:
+    messages = decoded_messages(run / "run.mcap")
+    with (run / "run.mcap").open("rb") as stream:
+        metadata = {m.name: m.metadata for m in make_reader(stream).iter_metadata()}
+    assert metadata["rot_ros"]["telemetry_policy"] == "nominal+best"
+    assert metadata["rot_ros"]["concept"] == "exomars"
+    assert "wheel_radius" in metadata["rot_ros"]["study_yaml"]
+
+    def on(topic):
+        return [m for t, m, *_ in messages if t == topic]
+
+    designs = on("/rot/designs")
+    descriptions = on("/rot/robot_description")
+    assert len(descriptions) == len(designs) == 9
+    assert all("<robot" in d.data for d in descriptions)
+    assert descriptions[0].data != descriptions[1].data  # one URDF per design, in order
+    # telemetry: the nominal and the replay of the selected optimum, in each scenario
+    summary = json.loads((run / "summary.json").read_text())
+    optimum = selected_optimum(summary["pareto"])["design_id"]
+    for scenario in SCENARIOS:
+        namespace = f"/rot/sim/{scenario}/w0"
+        assert [d.id for d in on(f"{namespace}/design")] == ["nominal", optimum]
+        terrain = on(f"{namespace}/terrain")[-1].markers[0]
+        assert terrain.type == 11 and len(terrain.points) > 100  # TRIANGLE_LIST
+        assert len(on(f"{namespace}/tf")) == len(on(f"{namespace}/odom")) > 20
+    counted = {(r.design_id, r.scenario): list(r.objective_values)
+               for r in on("/rot/results")}
+    replays = on("/rot/replays")
+    assert sorted(r.scenario for r in replays) == SCENARIOS
+    for replay in replays:
+        assert replay.design_id == optimum and replay.worker.startswith("/rot/sim/")
+        assert list(replay.objective_values) == counted[(optimum, replay.scenario)]
+
+
+def test_extract_is_one_evaluation_on_simulated_time(run, tmp_path, graph_env,
+                                                     node_decoder) -> None:
+    output = tmp_path / "nominal_C.mcap"
+    result = rot(["extract", str(run / "run.mcap"), "--design", "nominal", "--scenario", "C",
+                  "-o", str(output)], graph_env)
+    assert result.returncode == 0, result.stderr
+    messages = decoded_messages(output)
+    topics = {t for t, *_ in messages}
+    assert {"/tf", "/tf_static", "/robot_description", "/rover/terrain", "/rover/odom",
+            "/rover/contact_forces", "/rover/wheel_forces/front_left", "/rot/result"} <= topics
+    log_times = [log for _, _, log, _ in messages]
+    assert log_times == sorted(log_times)
+    odometry = [(m, log) for t, m, log, _ in messages if t == "/rover/odom"]
+    for message, log in odometry:
+        assert log == message.header.stamp.sec * 10**9 + message.header.stamp.nanosec
+    the_result = next(m for t, m, *_ in messages if t == "/rot/result")
+    assert the_result.design_id == "nominal" and the_result.scenario == "C"
+    span = (odometry[-1][1] - odometry[0][1]) * 1e-9
+    assert span == pytest.approx(the_result.sim_time, abs=0.2)  # 10 Hz samples
+    assert [m.id for t, m, *_ in messages if t == "/rover/design"] == ["nominal"]
+    report = foxglove_decode(node_decoder, output)
+    assert report["errors"] == [] and report["decoded"] == len(messages)
+
+
+@pytest.mark.parametrize("args, fragment", [
+    (["--design", "g009-009", "--scenario", "C"], "design 'g009-009' is not in"),
+    (["--design", "nominal", "--scenario", "Z"], "scenario 'Z' is not in"),
+    (["--design", "g001-000", "--scenario", "C"], "no telemetry of design 'g001-000'"),
+])
+def test_extract_errors_are_one_line(run, tmp_path, graph_env, args, fragment) -> None:
+    result = rot(["extract", str(run / "run.mcap"), *args, "-o", str(tmp_path / "x.mcap")],
+                 graph_env)
+    assert result.returncode == 2
+    lines = result.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("rot extract: error: ")
+    assert fragment in lines[0]
+    result = rot(["extract", str(run / "summary.json"), "--design", "nominal", "--scenario",
+                  "C", "-o", str(tmp_path / "x.mcap")], graph_env)
+    assert result.returncode == 2 and "is not an MCAP file" in result.stderr
+
+
+def test_sigint_mid_run_leaves_an_indexed_readable_mcap(tmp_path, graph_env,
+                                                        domain_id) -> None:
+    study = write_study(tmp_path / "long.yaml", ["D"], population=4, generations=20, seed=2)
+    out = tmp_path / "out"
+    command = [*ROT, "optimize", str(study), "--out", str(out), "--domain-id", str(domain_id),
+               "--quiet", "--telemetry", "all"]
+    process = subprocess.Popen(command, env=graph_env, stdout=subprocess.PIPE,
+                               stderr=subprocess.PIPE, text=True)
+    try:
+        deadline = time.monotonic() + 120.0
+        while not (out / "checkpoint.json").is_file() and time.monotonic() < deadline:
+            time.sleep(0.05)
+        time.sleep(2.0)  # into generation 1
+        process.send_signal(signal.SIGINT)
+        _, stderr = process.communicate(timeout=60.0)
+    finally:
+        process.kill()
+    assert process.returncode == 130, stderr
+    info = describe(out / "run.mcap")  # has a summary: finalised
+    assert info.chunks >= 1 and info.messages == len(decoded_messages(out / "run.mcap"))
+    designs = [m.id for t, m, *_ in decoded_messages(out / "run.mcap")
+               if t == "/rot/sim/D/w0/design"]
+    assert designs[0] == "nominal" and len(designs) >= 2  # --telemetry all: generation 1 too
+
+
+def test_a_killed_recorder_s_file_is_recovered(tmp_path, processes, ros, graph_env) -> None:
+    path = tmp_path / "killed.mcap"
+    recorder = processes.start("recorder_killed", node_command("rot_ros.recorder_node", {
+        "out": str(path), "flush_period_s": 0.2, "discovery_period_s": 0.1}))
+    publisher = ros.node.create_publisher(String, "/rot/robot_description", qos.log())
+    try:
+        ros.wait_for(lambda: publisher.get_subscription_count() > 0, 30.0,
+                     "the recorder's subscription")
+        for k in range(50):
+            publisher.publish(String(data=f"urdf {k}"))
+        time.sleep(1.5)  # several flushes
+        recorder.popen.send_signal(signal.SIGKILL)
+        recorder.popen.wait(timeout=10.0)
+    finally:
+        ros.node.destroy_publisher(publisher)
+    with pytest.raises(RecordingError, match="no summary"):
+        describe(path)
+    fixed = tmp_path / "fixed.mcap"
+    result = rot(["mcap", "recover", str(path), "-o", str(fixed)], graph_env)
+    assert result.returncode == 0, result.stderr
+    texts = [m.data for t, m, *_ in decoded_messages(fixed) if t == "/rot/robot_description"]
+    assert texts == [f"urdf {k}" for k in range(50)]
+    info = rot(["mcap", "info", str(fixed)], graph_env)
+    assert info.returncode == 0 and "/rot/robot_description" in info.stdout
