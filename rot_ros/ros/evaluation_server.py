@@ -26,6 +26,7 @@ from collections.abc import Callable
 from rclpy.action import ActionServer, CancelResponse, GoalResponse
 from rclpy.action.server import ServerGoalHandle
 from rclpy.callback_groups import MutuallyExclusiveCallbackGroup, ReentrantCallbackGroup
+from rclpy.duration import Duration
 from rclpy.node import Node
 
 from rot_interfaces.action import Evaluate
@@ -45,6 +46,8 @@ FEEDBACK_PERIOD = 0.5
 """Wall-clock time [s] between two feedback messages of a goal."""
 RECORDER_WAIT = 2.0
 """Seconds a telemetry goal waits for a recorder to subscribe to the telemetry topics."""
+STOPPING_ACK_S = 2.0
+"""Seconds the ``stopping`` heartbeat may take to reach its subscribers at shutdown."""
 GOAL_REQUESTS_KEPT = 1000
 """Goal requests queued for an answer (rclpy's default of 10 drops the rest of a flood
 unanswered; every request must be accepted or rejected)."""
@@ -234,5 +237,7 @@ class EvaluationServer:
         self._stopping.set()
         self._idle.wait(timeout)
         self.publish_status()
+        # the node exits next: let the subscribers have the last heartbeat first
+        self._status.wait_for_all_acked(Duration(seconds=STOPPING_ACK_S))
         self._timer.cancel()
         self._server.destroy()

@@ -12,6 +12,8 @@ from pathlib import Path
 
 import pytest
 
+from rot_ros.ros.processes import SAFE_DOMAIN_IDS
+
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "ros"))  # ros_helpers
 
 
@@ -22,8 +24,8 @@ def pytest_configure(config: pytest.Config) -> None:
 
 @pytest.fixture(scope="module")
 def domain_id() -> int:
-    """A ROS domain of this test module only (other modules and runs use others)."""
-    return random.randint(102, 200)
+    """A ROS domain of this test module only, with DDS ports below the ephemeral range."""
+    return random.choice(SAFE_DOMAIN_IDS)
 
 
 @pytest.fixture(scope="module")

@@ -15,6 +15,7 @@ from ros_helpers import RosHarness
 
 from rot_ros.ros.processes import (
     DISCOVERY_RANGE_ENV,
+    SAFE_DOMAIN_IDS,
     ProcessGroup,
     graph_environment,
 )
@@ -28,8 +29,13 @@ def pytest_configure(config: pytest.Config) -> None:
 
 @pytest.fixture(scope="module")
 def domain_id() -> int:
-    """A ROS domain of this test module only (other modules and runs use others)."""
-    return random.randint(100, 200)
+    """A ROS domain of this test module only (other modules and runs use others).
+
+    Only ids whose DDS ports stay below Linux's ephemeral port range: above about 101 a
+    participant's port can be taken by any outgoing connection, and discovery then fails
+    at random.
+    """
+    return random.choice(SAFE_DOMAIN_IDS)
 
 
 @pytest.fixture(scope="module")

@@ -10,8 +10,10 @@ import subprocess
 import sys
 import threading
 import time
+from pathlib import Path
 
 import pytest
+import yaml
 from action_msgs.msg import GoalStatus
 from nav_msgs.msg import Odometry
 from rclpy.action import ActionClient
@@ -23,6 +25,7 @@ from rot_interfaces.action import Evaluate
 from rot_interfaces.msg import WorkerStatus
 from rot_ros.ros import names, qos
 from rot_ros.ros.processes import node_command
+from rot_ros.scenario.loader import load_scenario
 from rot_ros.sim.evaluate import evaluate
 
 SCENARIO = "C"
@@ -92,14 +95,22 @@ def test_keeps_serving_after_bad_goals(ros, sim) -> None:
     assert process.returncode is None
 
 
-def test_one_goal_at_a_time_and_cancel(ros, sim) -> None:
-    _, client = sim
+def test_one_goal_at_a_time_and_cancel(ros, processes, tmp_path) -> None:
+    # a drive long enough (a few seconds of wall time) to be cancelled in the middle
+    long_drive = yaml.safe_load(Path(load_scenario(SCENARIO).source).read_text())
+    long_drive.update(id="LONG", drive={"speed": 0.15, "duration": 300.0})
+    path = tmp_path / "long.yaml"
+    path.write_text(yaml.safe_dump(long_drive))
+    long_sim = processes.start("sim_LONG_w0", node_command("rot_ros.sim_node", {
+        "scenario": str(path), "worker": 0}))
+    client = ActionClient(ros.node, Evaluate, names.evaluate_action("LONG", 0))
+    assert client.wait_for_server(timeout_sec=60.0)
     feedback = []
-    first = ros.wait_future(client.send_goal_async(evaluate_goal(SCENARIO, "long"),
+    first = ros.wait_future(client.send_goal_async(evaluate_goal("LONG", "long"),
                                                    feedback_callback=feedback.append),
                             30.0, "the first goal")
     assert first.accepted
-    second = ros.wait_future(client.send_goal_async(evaluate_goal(SCENARIO, "extra")), 30.0,
+    second = ros.wait_future(client.send_goal_async(evaluate_goal("LONG", "extra")), 30.0,
                              "the second goal")
     assert not second.accepted
     ros.wait_for(lambda: feedback, 30.0, "feedback")
@@ -109,21 +120,27 @@ def test_one_goal_at_a_time_and_cancel(ros, sim) -> None:
     response = ros.wait_future(first.get_result_async(), 60.0, "the cancelled result")
     assert response.status == GoalStatus.STATUS_CANCELED
     assert response.result.result.message == "cancelled"
+    client.destroy()
+    processes.stop([long_sim])
 
 
 def test_heartbeat_is_latched_and_counts(ros, sim, heartbeats) -> None:
     _, client = sim
-    ros.wait_for(lambda: heartbeats, 10.0, "the latched heartbeat")
-    last = heartbeats[-1]
+
+    def own() -> list[WorkerStatus]:  # other tests' nodes share the topic
+        return [h for h in heartbeats if h.scenario == SCENARIO and h.worker == 0]
+
+    ros.wait_for(own, 10.0, "the latched heartbeat")
+    last = own()[-1]
     assert last.action_name == ACTION and last.scenario == SCENARIO and last.worker == 0
     assert last.node_name == "/rot/sim/C/w0/sim_node"
-    ros.wait_for(lambda: heartbeats[-1].state == WorkerStatus.STATE_IDLE, 10.0, "idle")
-    served = heartbeats[-1].evaluations
+    ros.wait_for(lambda: own()[-1].state == WorkerStatus.STATE_IDLE, 10.0, "idle")
+    served = own()[-1].evaluations
     run_goal(ros, client, evaluate_goal(SCENARIO, "counted"))
-    ros.wait_for(lambda: heartbeats[-1].evaluations == served + 1, 5.0, "the count")
-    assert any(h.state == WorkerStatus.STATE_BUSY for h in heartbeats)
-    before = len(heartbeats)
-    ros.wait_for(lambda: len(heartbeats) > before, 5.0, "a periodic heartbeat")
+    ros.wait_for(lambda: own()[-1].evaluations == served + 1, 5.0, "the count")
+    assert any(h.state == WorkerStatus.STATE_BUSY for h in own())
+    before = len(own())
+    ros.wait_for(lambda: len(own()) > before, 5.0, "a periodic heartbeat")
 
 
 def test_telemetry_is_namespaced_by_scenario_and_worker(ros, sim) -> None:
