@@ -210,9 +210,10 @@ def test_sigint_mid_run_leaves_an_indexed_readable_mcap(tmp_path, graph_env,
     assert process.returncode == 130, stderr
     info = describe(out / "run.mcap")  # has a summary: finalised
     assert info.chunks >= 1 and info.messages == len(decoded_messages(out / "run.mcap"))
-    designs = [m.id for t, m, *_ in decoded_messages(out / "run.mcap")
-               if t == "/rot/sim/D/w0/design"]
-    assert designs[0] == "nominal" and len(designs) >= 2  # --telemetry all: generation 1 too
+    messages = decoded_messages(out / "run.mcap")
+    results = [m.design_id for t, m, *_ in messages if t == "/rot/results"]
+    # everything counted before the interrupt is in the file: the nominal and generation 1
+    assert results[0] == "nominal" and len(results) >= 2
 
 
 def test_a_killed_recorder_s_file_is_recovered(tmp_path, processes, ros, graph_env) -> None:
