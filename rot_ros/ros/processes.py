@@ -24,7 +24,6 @@ import yaml
 
 DOMAIN_ID_ENV = "ROS_DOMAIN_ID"
 DISCOVERY_RANGE_ENV = "ROS_AUTOMATIC_DISCOVERY_RANGE"
-TRANSPORTS_ENV = "FASTDDS_BUILTIN_TRANSPORTS"
 MAX_DOMAIN_ID = 232
 """Highest ROS domain id (DDS port arithmetic)."""
 SAFE_DOMAIN_IDS = range(1, 102)
@@ -41,9 +40,8 @@ def graph_environment(domain_id: int, *, network: bool = False,
         base: Environment to start from; ``os.environ`` when None.
 
     Returns:
-        The environment, with ``ROS_DOMAIN_ID`` and ``ROS_AUTOMATIC_DISCOVERY_RANGE`` set,
-        Fast DDS limited to UDP unless ``FASTDDS_BUILTIN_TRANSPORTS`` says otherwise, and
-        the deprecated ``ROS_LOCALHOST_ONLY`` removed (it would override the range).
+        The environment, with ``ROS_DOMAIN_ID`` and ``ROS_AUTOMATIC_DISCOVERY_RANGE`` set
+        and the deprecated ``ROS_LOCALHOST_ONLY`` removed (it would override the range).
 
     Raises:
         ValueError: ``domain_id`` is out of range.
@@ -54,9 +52,6 @@ def graph_environment(domain_id: int, *, network: bool = False,
     env.pop("ROS_LOCALHOST_ONLY", None)
     env[DOMAIN_ID_ENV] = str(domain_id)
     env[DISCOVERY_RANGE_ENV] = "SUBNET" if network else "LOCALHOST"
-    # UDP only: Fast DDS's shared-memory segments outlive killed processes in /dev/shm, and
-    # a later graph on the same ports can then miss messages; the graph's rates are low
-    env.setdefault(TRANSPORTS_ENV, "UDPv4")
     env["PYTHONUNBUFFERED"] = "1"
     return env
 
