@@ -13,11 +13,8 @@ test-tools:
 	@bash tools/install_test_tools.sh
 	@bash tools/install_node_tools.sh
 
-# the recording tests run in a process of their own: after the rest of the suite in the same
-# process their recorder misses the run's messages (not yet understood; alone they pass)
 test: install test-tools
-	$(PY) -m pytest -q -m "not slow" test --ignore=test/ros/test_ros_recorder.py
-	$(PY) -m pytest -q -m "not slow" test/ros/test_ros_recorder.py
+	$(PY) -m pytest -q -m "not slow" test
 
 test-all: install test-tools
 	$(PY) -m pytest -q test

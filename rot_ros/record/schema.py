@@ -12,6 +12,7 @@ each prefix of ``AMENT_PREFIX_PATH``, as ``colcon`` and the rosidl generators in
 from __future__ import annotations
 
 import os
+import sys
 from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import lru_cache
@@ -72,8 +73,13 @@ class MessageType:
 
 
 def ament_prefixes() -> tuple[str, ...]:
-    """The install prefixes of ``AMENT_PREFIX_PATH``, first one first."""
-    return tuple(p for p in os.environ.get("AMENT_PREFIX_PATH", "").split(os.pathsep) if p)
+    """The install prefixes of ``AMENT_PREFIX_PATH``, first one first, then this
+    interpreter's prefix (the venv that ``make install`` fills), so that a recorder started
+    without ``source .venv/setup.bash`` still finds the message definitions."""
+    prefixes = [p for p in os.environ.get("AMENT_PREFIX_PATH", "").split(os.pathsep) if p]
+    if sys.prefix not in prefixes:
+        prefixes.append(sys.prefix)
+    return tuple(prefixes)
 
 
 def field_types(text: str, package: str) -> list[MessageType]:
