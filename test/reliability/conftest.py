@@ -4,7 +4,6 @@ faulty runs with."""
 
 from __future__ import annotations
 
-import os
 import random
 import sys
 from collections.abc import Iterator
@@ -40,18 +39,7 @@ def graph_env(domain_id: int) -> dict[str, str]:
 def ros(domain_id: int) -> Iterator:
     """The test process's node on the module's domain (localhost discovery)."""
     pytest.importorskip("rclpy")
-    from ros_helpers import RosHarness
+    from ros_helpers import localhost_harness
 
-    from rot_ros.ros.processes import DISCOVERY_RANGE_ENV
-
-    previous = os.environ.get(DISCOVERY_RANGE_ENV)
-    os.environ[DISCOVERY_RANGE_ENV] = "LOCALHOST"
-    harness = RosHarness(domain_id)
-    try:
+    with localhost_harness(domain_id) as harness:
         yield harness
-    finally:
-        harness.close()
-        if previous is None:
-            os.environ.pop(DISCOVERY_RANGE_ENV, None)
-        else:
-            os.environ[DISCOVERY_RANGE_ENV] = previous

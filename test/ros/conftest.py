@@ -3,7 +3,6 @@ always stopped, and an rclpy node of the test process spinning in a thread."""
 
 from __future__ import annotations
 
-import os
 import random
 from collections.abc import Iterator
 
@@ -11,10 +10,9 @@ import pytest
 
 pytest.importorskip("rclpy")
 
-from ros_helpers import RosHarness
+from ros_helpers import RosHarness, localhost_harness
 
 from rot_ros.ros.processes import (
-    DISCOVERY_RANGE_ENV,
     SAFE_DOMAIN_IDS,
     ProcessGroup,
     graph_environment,
@@ -58,14 +56,5 @@ def processes(graph_env: dict[str, str], tmp_path_factory: pytest.TempPathFactor
 @pytest.fixture(scope="module")
 def ros(domain_id: int) -> Iterator[RosHarness]:
     """The test process's node on the module's domain (localhost discovery)."""
-    previous = os.environ.get(DISCOVERY_RANGE_ENV)
-    os.environ[DISCOVERY_RANGE_ENV] = "LOCALHOST"
-    harness = RosHarness(domain_id)
-    try:
+    with localhost_harness(domain_id) as harness:
         yield harness
-    finally:
-        harness.close()
-        if previous is None:
-            os.environ.pop(DISCOVERY_RANGE_ENV, None)
-        else:
-            os.environ[DISCOVERY_RANGE_ENV] = previous

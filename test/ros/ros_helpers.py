@@ -3,10 +3,11 @@
 from __future__ import annotations
 
 import contextlib
+import os
 import sys
 import threading
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from pathlib import Path
 
 import pytest
@@ -60,6 +61,24 @@ class RosHarness:
         self.node.destroy_node()
         self.context.try_shutdown()
         self._thread.join(timeout=2.0)
+
+
+@contextlib.contextmanager
+def localhost_harness(domain_id: int) -> Iterator[RosHarness]:
+    """A :class:`RosHarness` on ``domain_id`` with discovery limited to this host."""
+    from rot_ros.ros.processes import DISCOVERY_RANGE_ENV
+
+    previous = os.environ.get(DISCOVERY_RANGE_ENV)
+    os.environ[DISCOVERY_RANGE_ENV] = "LOCALHOST"
+    harness = RosHarness(domain_id)
+    try:
+        yield harness
+    finally:
+        harness.close()
+        if previous is None:
+            os.environ.pop(DISCOVERY_RANGE_ENV, None)
+        else:
+            os.environ[DISCOVERY_RANGE_ENV] = previous
 
 
 def log_text(path: Path | None) -> str:
