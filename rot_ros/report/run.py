@@ -21,6 +21,7 @@ from mcap.reader import make_reader
 from mcap_ros2.decoder import DecoderFactory
 
 from rot_ros.errors import ConfigError, RotError
+from rot_ros.optimize.design import DesignSpec
 from rot_ros.optimize.study import Study, parse_study
 from rot_ros.sim.result import EvaluationResult, Status
 
@@ -41,23 +42,6 @@ _TOPICS = (DESIGNS_TOPIC, RESULTS_TOPIC, GENERATIONS_TOPIC, REPLAYS_TOPIC,
 
 class RunFileError(RotError):
     """A run file is missing, is not an MCAP, or lacks what a report needs."""
-
-
-@dataclass(frozen=True)
-class RecordedDesign:
-    """One ``/rot/designs`` message.
-
-    Attributes:
-        design_id: ``"nominal"`` or ``"g003-012"``.
-        generation: Generation that proposed it (0 = nominal).
-        concept: Rover concept name or template path.
-        parameters: Parameter name -> value.
-    """
-
-    design_id: str
-    generation: int
-    concept: str
-    parameters: dict[str, float]
 
 
 @dataclass(frozen=True)
@@ -112,7 +96,7 @@ class RunRecord:
     path: Path
     metadata: dict[str, str]
     study: Study
-    designs: list[RecordedDesign] = field(default_factory=list)
+    designs: list[DesignSpec] = field(default_factory=list)
     results: dict[tuple[str, str], RecordedResult] = field(default_factory=dict)
     replays: dict[tuple[str, str], RecordedResult] = field(default_factory=dict)
     generations: list[RecordedGeneration] = field(default_factory=list)
@@ -217,13 +201,13 @@ def _study(file: Path, metadata: dict[str, str]) -> Study:
         raise RunFileError(f"{file}: recorded study: {error}") from None
 
 
-def _design(file: Path, message: Any) -> RecordedDesign:
+def _design(file: Path, message: Any) -> DesignSpec:
     design_id = str(message.id)
     parameters = _pairs(file, message.parameter_names, message.parameter_values,
                         f"design {design_id!r}")
     if not design_id:
         raise RunFileError(f"{file}: a design message has an empty id")
-    return RecordedDesign(design_id=design_id, generation=int(message.generation),
+    return DesignSpec(design_id=design_id, generation=int(message.generation),
                           concept=str(message.concept), parameters=parameters)
 
 

@@ -14,6 +14,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from rot_ros.optimize.design import DesignSpec
 from rot_ros.optimize.engine import NOMINAL_ID
 from rot_ros.optimize.front import hypervolume, non_dominated
 from rot_ros.optimize.normalisation import (
@@ -24,7 +25,7 @@ from rot_ros.optimize.normalisation import (
     score_design,
 )
 from rot_ros.optimize.selection import selected_optimum
-from rot_ros.report.run import RecordedDesign, RunFileError, RunRecord
+from rot_ros.report.run import RunFileError, RunRecord
 from rot_ros.sim.result import EvaluationResult
 
 
@@ -36,7 +37,7 @@ class Scored(Scores):
         design: The recorded design.
     """
 
-    design: RecordedDesign
+    design: DesignSpec
 
     @property
     def design_id(self) -> str:

@@ -11,24 +11,8 @@ from builtin_interfaces.msg import Time
 from rot_interfaces.msg import Design
 from rot_interfaces.msg import EvaluationResult as ResultMsg
 from rot_ros.errors import ConfigError
+from rot_ros.optimize.design import DesignSpec
 from rot_ros.sim.result import EvaluationResult, Status
-
-
-@dataclass(frozen=True)
-class DesignSpec:
-    """A candidate design as the graph passes it around.
-
-    Attributes:
-        design_id: Unique, deterministic id (``"nominal"``, ``"g003-012"``).
-        generation: Generation that proposed it (0 = nominal).
-        concept: Rover concept name or template path.
-        parameters: Parameter name -> value, in the concept's order.
-    """
-
-    design_id: str
-    generation: int
-    concept: str
-    parameters: dict[str, float]
 
 
 @dataclass(frozen=True)
