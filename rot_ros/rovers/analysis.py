@@ -128,7 +128,7 @@ def _axle_mean(specs: Sequence[WheelSpec], prefix: str, index: int) -> float:
     return float(np.mean([s.rest_position[index] for s in specs if s.name.startswith(prefix)]))
 
 
-def analyse(concept: str, parameters: Mapping[str, float], urdf: str,
+def analyse(concept: str, parameters: Mapping[str, float], urdf: str | Robot,
             wheels: Sequence[WheelJoints], passive_joints: Sequence[str],
             gear_pairs: Sequence[tuple[str, str, float]], base_height: float | None = None,
             mass_breakdown: Mapping[str, float] | None = None) -> RoverModel:
@@ -137,7 +137,7 @@ def analyse(concept: str, parameters: Mapping[str, float], urdf: str,
     Args:
         concept: Concept name.
         parameters: Parameter values used.
-        urdf: URDF XML text.
+        urdf: URDF XML text, or the robot itself (a generated rover: no text to parse).
         wheels: Wheel links and joints in :data:`~rot_ros.rovers.model.WHEEL_ORDER`.
         passive_joints: Unactuated pivots.
         gear_pairs: ``(joint_a, joint_b, ratio)`` couplings.
@@ -152,7 +152,7 @@ def analyse(concept: str, parameters: Mapping[str, float], urdf: str,
         ConfigError: The URDF and the roles given do not fit (unknown joints, wheel without
             a cylinder, axle not lateral, wheels out of order, ...).
     """
-    robot = parse_urdf(urdf, f"URDF of rover {concept!r}")
+    robot = parse_urdf(urdf, f"URDF of rover {concept!r}") if isinstance(urdf, str) else urdf
     pose = RestPose(robot)
     if pose.base != "base_link":
         raise ConfigError(f"the root link of rover {concept!r} must be 'base_link', not "
@@ -216,7 +216,7 @@ def analyse(concept: str, parameters: Mapping[str, float], urdf: str,
     return RoverModel(
         concept=concept,
         parameters=dict(parameters),
-        urdf=urdf,
+        robot=robot,
         wheels=specs,
         passive_joints=list(passive_joints),
         steer_joints=[s.steer_joint for s in specs if s.steer_joint is not None],
@@ -237,4 +237,5 @@ def analyse(concept: str, parameters: Mapping[str, float], urdf: str,
         mass_breakdown=breakdown,
         lateral_tip_over_deg=lateral,
         longitudinal_tip_over_deg=longitudinal,
+        source_urdf=urdf if isinstance(urdf, str) else None,
     )

@@ -18,7 +18,6 @@ from rot_ros.errors import ConfigError, UnknownNameError
 from rot_ros.rovers.analysis import wheel_assembly_links
 from rot_ros.rovers.kinematics import RestPose
 from rot_ros.rovers.model import RoverModel, WheelSpec
-from rot_ros.rovers.urdf import parse_urdf
 
 PENETRATION_TOLERANCE = 1e-6
 """Overlap of part bounds below which parts count as touching, not intersecting [m]."""
@@ -114,7 +113,7 @@ def _wheel_gap(a: WheelSpec, shape_a: tuple, b: WheelSpec, shape_b: tuple) -> fl
 
 
 def _geometry_reasons(model: RoverModel, constraints: Constraints) -> list[str]:
-    robot = parse_urdf(model.urdf, f"URDF of rover {model.concept!r}")
+    robot = model.robot
     pose = RestPose(robot)
     reasons = []
     for wheel in model.wheels:
@@ -141,16 +140,15 @@ def _geometry_reasons(model: RoverModel, constraints: Constraints) -> list[str]:
                     f" (plan-view gap {gap:.3f} m, need {constraints.min_wheel_gap_m:g} m)"
                 )
     wheel_links = {w.link for w in model.wheels}
+    boxes = {link.name: [box for _, box in pose.shapes(link.name)] for link in robot.links}
     for wheel in model.wheels:  # wheel against wheel is the plan-view check above
-        wheel_boxes = [box for _, box in pose.shapes(wheel.link)]
         hits = sorted({
             link.name
             for link in robot.links if link.name not in wheel_links
-            for _, box in pose.shapes(link.name)
-            if any(w.penetration(box) > PENETRATION_TOLERANCE for w in wheel_boxes)
+            for box in boxes[link.name]
+            if any(w.penetration(box) > PENETRATION_TOLERANCE for w in boxes[wheel.link])
         })
         reasons.extend(f"wheel {wheel.name} intersects link {name}" for name in hits)
-    base_boxes = [box for _, box in pose.shapes(pose.base)]
     passive = set(model.passive_joints)
     carried = {
         link
@@ -161,7 +159,7 @@ def _geometry_reasons(model: RoverModel, constraints: Constraints) -> list[str]:
         if link.name == pose.base or link.name in wheel_links:
             continue
         if any(b.penetration(box) > PENETRATION_TOLERANCE
-               for _, box in pose.shapes(link.name) for b in base_boxes):
+               for box in boxes[link.name] for b in boxes[pose.base]):
             part = "wheel leg" if link.name in carried else "suspension part"
             reasons.append(f"{part} {link.name} intersects the body ({pose.base})")
     return reasons

@@ -128,7 +128,7 @@ class ExoMarsConcept(RoverConcept):
         return analyse(
             self.name,
             p,
-            robot.to_xml(),
+            robot,
             [legs[name] for name in WHEEL_ORDER],
             ["front_bogie_left_pivot", "front_bogie_right_pivot", "rear_bogie_pivot"],
             [],

@@ -2,8 +2,11 @@
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, field
+from functools import cached_property
 from pathlib import Path
+
+from rot_ros.rovers.urdf import Robot
 
 WHEEL_ORDER = ("front_left", "front_right", "middle_left", "middle_right", "rear_left",
                "rear_right")
@@ -63,7 +66,8 @@ class RoverModel:
     Attributes:
         concept: Concept name.
         parameters: Parameter values used (all of them).
-        urdf: The URDF XML text (load in PyBullet with ``URDF_USE_INERTIA_FROM_FILE``).
+        robot: The rover's URDF as a robot description (the simulator loads it as it is;
+            :attr:`urdf` is its XML text).
         wheels: Wheels in :data:`WHEEL_ORDER`.
         passive_joints: Unactuated pivots (bogies, rockers); the simulator disables their
             default motors.
@@ -97,7 +101,7 @@ class RoverModel:
 
     concept: str
     parameters: dict[str, float]
-    urdf: str
+    robot: Robot
     wheels: list[WheelSpec]
     passive_joints: list[str]
     steer_joints: list[str]
@@ -118,6 +122,16 @@ class RoverModel:
     mass_breakdown: dict[str, float]
     lateral_tip_over_deg: float
     longitudinal_tip_over_deg: float
+    source_urdf: str | None = field(default=None, repr=False, compare=False)
+    """The URDF text the robot was parsed from, for a rover given as URDF text."""
+
+    @cached_property
+    def urdf(self) -> str:
+        """The URDF XML text (load in PyBullet with ``URDF_USE_INERTIA_FROM_FILE``).
+
+        Written on first use only: the simulator loads :attr:`robot` without it.
+        """
+        return self.source_urdf if self.source_urdf is not None else self.robot.to_xml()
 
     def wheel(self, name: str) -> WheelSpec:
         """The wheel at position ``name``.
@@ -131,9 +145,9 @@ class RoverModel:
         raise KeyError(name)
 
     def summary(self) -> dict[str, object]:
-        """Everything but the URDF text, as JSON-ready values."""
+        """Everything but the URDF, as JSON-ready values."""
         values = asdict(self)
-        del values["urdf"]
+        del values["robot"], values["source_urdf"]
         return values
 
     def write_urdf(self, path: str | Path) -> Path:

@@ -145,7 +145,7 @@ class RockerBogieConcept(RoverConcept):
         return analyse(
             self.name,
             p,
-            robot.to_xml(),
+            robot,
             [legs[name] for name in WHEEL_ORDER],
             ["rocker_left_pivot", "rocker_right_pivot", "bogie_left_pivot", "bogie_right_pivot"],
             [("rocker_left_pivot", "rocker_right_pivot", DIFFERENTIAL_RATIO)],

@@ -86,7 +86,14 @@ def load_scenario(name: str | Path) -> Scenario:
     files = scenario_files()
     if text.upper() not in files:
         raise UnknownNameError("scenario", text, list(files))
-    return parse_scenario(files[text.upper()])
+    path = files[text.upper()]
+    return _parse_file_version(path, path.stat().st_mtime_ns)
+
+
+@functools.lru_cache(maxsize=64)
+def _parse_file_version(path: Path, modified_ns: int) -> Scenario:
+    """The scenario of a file, parsed once per version of the file (scenarios are frozen)."""
+    return parse_scenario(path)
 
 
 def check_components(scenario: Scenario, components: ComponentsDB) -> None:

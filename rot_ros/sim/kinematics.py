@@ -30,8 +30,9 @@ def rotate_inverse(quaternion: np.ndarray, vectors: np.ndarray) -> np.ndarray:
 
 def normalize_rows(vectors: np.ndarray) -> np.ndarray:
     """Scale each row to unit length (rows of zero length stay zero)."""
-    norms = np.linalg.norm(vectors, axis=1, keepdims=True)
-    return vectors / np.maximum(norms, 1e-12)
+    # np.linalg.norm's Python wrapper costs several times the arithmetic on small arrays
+    norms = np.sqrt(np.einsum("ij,ij->i", vectors, vectors))
+    return vectors / np.maximum(norms, 1e-12)[:, None]
 
 
 def axis_rotation_map(local_axes: np.ndarray) -> np.ndarray:

@@ -71,6 +71,7 @@ class Recorder:
         self.axle_map = axis_rotation_map(world.rover.wheel_axes)
         self.up = np.array([0.0, 0.0, 1.0])
         self.lowest_ground = float(world.relief.heights.min())
+        self.client_id = client._client
 
     def sample(self, time: float) -> Sample:
         """Read the current state.
@@ -84,15 +85,16 @@ class Recorder:
         Raises:
             SimulationDivergedError: Non-finite or exploding states.
         """
-        p = self.world.client
+        # Raw pybullet calls with the client id: the BulletClient wrapper costs per call.
+        cid = self.client_id
         handles = self.world.rover
         body = handles.body
-        position, orientation = p.getBasePositionAndOrientation(body)
-        linear, angular = p.getBaseVelocity(body)
-        links = p.getLinkStates(body, self.all_links)
+        position, orientation = pybullet.getBasePositionAndOrientation(body, cid)
+        linear, angular = pybullet.getBaseVelocity(body, cid)
+        links = pybullet.getLinkStates(body, self.all_links, physicsClientId=cid)
         com_points = np.array([position] + [link[0] for link in links])
         com = handles.link_masses @ com_points / handles.link_masses.sum()
-        joints = p.getJointStates(body, self.all_links)
+        joints = pybullet.getJointStates(body, self.all_links, cid)
         joint_positions = np.array([state[0] for state in joints])
         drive_speeds = np.array([joints[j][1] for j in handles.drive_joints])
         drive_torques = np.array([joints[j][3] for j in handles.drive_joints])
@@ -112,7 +114,7 @@ class Recorder:
         else:
             normal_forces = np.zeros(n)
             wheel_forces = np.zeros((n, 3))
-            for contact in p.getContactPoints(bodyA=body):
+            for contact in pybullet.getContactPoints(body, physicsClientId=cid):
                 row = self.wheel_row.get(contact[3])
                 if row is None:
                     continue
@@ -149,8 +151,8 @@ class Recorder:
                                  sample.joint_positions, sample.drive_torques))
         if not np.all(np.isfinite(values)):
             raise SimulationDivergedError(f"non-finite state at t = {sample.time:.2f} s")
-        speed = float(np.linalg.norm(sample.base_linear_velocity))
-        spin = float(np.linalg.norm(sample.base_angular_velocity))
+        speed = math.hypot(*sample.base_linear_velocity)  # np.linalg.norm costs 20x more
+        spin = math.hypot(*sample.base_angular_velocity)
         if speed > MAX_SPEED or spin > MAX_SPIN:
             raise SimulationDivergedError(
                 f"exploding state at t = {sample.time:.2f} s: body speed {speed:.3g} m/s, "

@@ -35,6 +35,15 @@ DAMPING_RATIO = 0.7
 GRID_CELL = 0.02
 GRID_UPDATE_PERIOD = 0.2
 
+# numpy constants of the step: arithmetic with a 0-d array is cheaper than with a float.
+_ONE = np.array(1.0)
+_ZERO = np.array(0.0)
+_SLIP_SPEED_FLOOR = np.array(SLIP_SPEED_FLOOR)
+_MAX_SLIP = np.array(0.95)
+_MIN_SLIP = np.array(-0.95)
+_MIN_DEPTH = np.array(1e-3)  # [m] below which the tangent stiffness is not taken
+_MIN_HORIZONTAL = np.array(1e-12)
+
 
 class BoggedDownError(RotError):
     """A wheel sank deeper than its radius: the rover is stuck."""
@@ -108,22 +117,26 @@ class SoftSoilContact:
         self.bekker_modulus = np.array([soil.pressure_modulus(b) for b in self.width])
         self.damping = self._damping(model, soil, gravity)
         self.axle_map = axis_rotation_map(self.local_axes)
-        self._relaxation_rate = -self.time_step / RELAXATION_LENGTH
-        self._step_per_mass = self.time_step / self.vertical_mass
-        self._reload_patch = (soil.reload_stiffness_Pa_m * self.width
-                              * np.sqrt(2.0 * self.radius))
-        self._flat_heading = np.zeros((len(self.links), 3))
-        self.exponent = soil.n
-        self.reload_stiffness = soil.reload_stiffness_Pa_m
         n = len(self.links)
+        self._relaxation_rate = np.array(-self.time_step / RELAXATION_LENGTH)
+        self._step_per_mass = self.time_step / self.vertical_mass
+        self._one_plus_damping_per_mass = 1.0 + self.damping * self._step_per_mass
+        self._reload_patch_step = (soil.reload_stiffness_Pa_m * self.width
+                                   * np.sqrt(2.0 * self.radius) * self.time_step)
+        self._virgin_stiffness_step = np.array((soil.n + 0.5) * self.time_step)
+        self._flat_heading = np.zeros((n, 3))
+        self._flat_heading_rows = (self._flat_heading[:, 0], self._flat_heading[:, 1])
+        self.exponent = np.array(soil.n)
+        self.reload_stiffness = np.array(soil.reload_stiffness_Pa_m)
         self.state = SoilState(*(np.zeros(n) for _ in range(7)), force=np.zeros((n, 3)))
         self.client_id = client._client
         self.surface_height = np.full(n, float(relief.heights.flat[0]))
         self.up = np.tile([0.0, 0.0, 1.0], (n, 1))
         self.rut = np.zeros(n)
         self.in_rut = False
-        self.slip = np.zeros(n)
-        self.slip_angle = np.zeros(n)
+        self.slips = np.zeros((2, n))  # slip and slip angle, relaxed
+        self._kinematic_slips = np.zeros((2, n))
+        self._kinematic_rows = tuple(self._kinematic_slips)
         self.vertical_speed = np.zeros(n)
         self.update_steps = max(1, round(GRID_UPDATE_PERIOD / self.time_step))
         self.imprinted: np.ndarray | None = None
@@ -172,24 +185,26 @@ class SoftSoilContact:
             static: Soil normal force at that sinkage [N].
             vertical: Vertical speed of each wheel centre along the normal [m/s].
         """
-        depth = np.minimum(np.maximum(sinkage, 1e-3), self.radius)
-        # tangent stiffness of the contact patch: the virgin curve's W ~ h^(n + 1/2), or in
-        # a rut, while on its reload line, the reload modulus times the patch's area
-        stiffness = (self.exponent + 0.5) * static / depth
+        depth = np.minimum(np.maximum(sinkage, _MIN_DEPTH), self.radius)
+        # stiffness x dt of the contact patch: the virgin curve's W ~ h^(n + 1/2), or in a
+        # rut, while on its reload line, the reload modulus times the patch's area
+        stiffness_step = static * self._virgin_stiffness_step
+        stiffness_step /= depth
         if self.in_rut:
             engaged = depth - self.rut
             on_reload = (self.reload_stiffness * engaged < self.bekker_modulus
-                         * depth**self.exponent) & (self.rut > 0.0)
-            stiffness = np.where(on_reload,
-                                 self._reload_patch * np.sqrt(np.maximum(engaged, 1e-3)),
-                                 stiffness)
-        resistance = self.damping + stiffness * self.time_step
-        # backward Euler: F = static - resistance v', with v' = v + dt (F + rest) / m and
+                         * depth**self.exponent) & (self.rut > _ZERO)
+            stiffness_step = np.where(
+                on_reload, self._reload_patch_step * np.sqrt(np.maximum(engaged, _MIN_DEPTH)),
+                stiffness_step)
+        # backward Euler: F = static - (c + k dt) v', with v' = v + dt (F + rest) / m and
         # rest = m (v - v_previous) / dt - F_previous from the last step
         step_per_mass = self._step_per_mass
-        predicted = 2.0 * vertical - self.vertical_speed - step_per_mass * self.state.normal_force
-        force = (static - resistance * predicted) / (1.0 + resistance * step_per_mass)
-        return np.maximum(force, 0.0)
+        predicted = vertical + (vertical - self.vertical_speed)
+        predicted -= step_per_mass * self.state.normal_force
+        force = static - (self.damping + stiffness_step) * predicted
+        force /= self._one_plus_damping_per_mass + stiffness_step * step_per_mass
+        return np.maximum(force, _ZERO, out=force)
 
     def _imprint(self, bottom: np.ndarray, heading: np.ndarray, sinkage: np.ndarray,
                  in_soil: np.ndarray) -> None:
@@ -233,12 +248,17 @@ class SoftSoilContact:
         if self.flat:
             # normal = up: heading = axle x up and the lowest rim point in closed form
             normal = self.up
-            horizontal = np.sqrt(np.maximum(1.0 - axle[:, 2] ** 2, 1e-12))
+            axle_z = axle[:, 2]
+            horizontal = np.sqrt(np.maximum(_ONE - axle_z * axle_z, _MIN_HORIZONTAL))
             heading = self._flat_heading
-            np.divide(axle[:, 1], horizontal, out=heading[:, 0])
-            np.divide(axle[:, 0], -horizontal, out=heading[:, 1])
-            sinkage = self.surface_height - centre[:, 2] + self.radius * horizontal
-            forward = velocity[:, 0] * heading[:, 0] + velocity[:, 1] * heading[:, 1]
+            heading_x, heading_y = self._flat_heading_rows
+            np.divide(axle[:, 1], horizontal, out=heading_x)
+            np.divide(axle[:, 0], horizontal, out=heading_y)
+            np.negative(heading_y, out=heading_y)
+            sinkage = self.surface_height - centre[:, 2]
+            sinkage += self.radius * horizontal
+            forward = velocity[:, 0] * heading_x
+            forward += velocity[:, 1] * heading_y
             vertical = velocity[:, 2]
         else:
             surface = self.relief.height_at(centre[:, 0], centre[:, 1])
@@ -248,23 +268,30 @@ class SoftSoilContact:
             sinkage = surface - (centre[:, 2] + self.radius * down[:, 2])
             forward = np.einsum("ij,ij->i", velocity, heading)
             vertical = np.einsum("ij,ij->i", velocity, normal)
-        if (sinkage > self.radius).any():
+        if np.maximum.reduce(sinkage - self.radius) > 0.0:  # ndarray.any() costs more
             deep = self.names[int(np.argmax(sinkage - self.radius))]
             raise BoggedDownError(f"wheel {deep} sank deeper than its radius (bogged down)")
 
-        magnitude_rim, magnitude_forward = np.abs(rim), np.abs(forward)
-        # the faster of rim and centre sets the sense of rolling (and the slip's reference)
-        faster = np.where(magnitude_rim >= magnitude_forward, rim, forward)
-        direction = np.where(faster >= 0.0, 1.0, -1.0)
-        reference = np.maximum(np.maximum(magnitude_rim, magnitude_forward), SLIP_SPEED_FLOOR)
-        kinematic_slip = np.minimum(np.maximum(direction * (rim - forward) / reference, -0.95),
-                                    0.95)
-        kinematic_angle = np.arctan2(lateral, np.maximum(magnitude_forward, SLIP_SPEED_FLOOR))
-        # first-order relaxation over the distance rolled, integrated exactly
-        settled = np.exp(reference * self._relaxation_rate)
-        slip = kinematic_slip + (self.slip - kinematic_slip) * settled
-        slip_angle = kinematic_angle + (self.slip_angle - kinematic_angle) * settled
-        self.slip, self.slip_angle = slip, slip_angle
+        # the faster of rim and centre sets the sense of rolling (the sign of their sum)
+        # and the slip's reference speed
+        direction = np.copysign(_ONE, rim + forward)
+        magnitude_forward = np.abs(forward)
+        reference = np.maximum(np.abs(rim), magnitude_forward)
+        np.maximum(reference, _SLIP_SPEED_FLOOR, out=reference)
+        kinematic = self._kinematic_slips
+        kinematic_slip, kinematic_angle = self._kinematic_rows
+        np.subtract(rim, forward, out=kinematic_slip)
+        kinematic_slip *= direction
+        kinematic_slip /= reference
+        np.maximum(kinematic_slip, _MIN_SLIP, out=kinematic_slip)
+        np.minimum(kinematic_slip, _MAX_SLIP, out=kinematic_slip)
+        np.arctan2(lateral, np.maximum(magnitude_forward, _SLIP_SPEED_FLOOR), out=kinematic_angle)
+        # first-order relaxation over the distance rolled, integrated exactly; slip and
+        # slip angle are the two rows of one array
+        settling = np.expm1(reference * self._relaxation_rate)  # -(1 - e^(-x / L))
+        slips = self.slips - (kinematic - self.slips) * settling
+        self.slips = slips
+        slip, slip_angle = slips
 
         self.steps += 1
         update_grid = self.steps % self.update_steps == 0
@@ -274,21 +301,25 @@ class SoftSoilContact:
             self.rut = self.grid.rut_depth_at(ahead[:, 0], ahead[:, 1])
             self.in_rut = bool(self.rut.any())
         forces = self.contact.forces(sinkage, slip, slip_angle, self.rut)
-        in_soil = sinkage > 0.0
-        normal_force = self._normal_force(sinkage, forces.normal_force, vertical) * in_soil
+        in_soil = sinkage > _ZERO
+        normal_force = self._normal_force(sinkage, forces.normal_force, vertical)
+        normal_force *= in_soil
         drawbar_pull = direction * forces.drawbar_pull
-        # force = N normal + DP heading + F_y axle, torque = -T about the spin, per wheel
-        total = drawbar_pull[:, None] * heading
-        total += forces.lateral_force[:, None] * axle
+        # force = N normal + DP heading + F_y axle, torque = -T about the spin, per wheel;
+        # built as (3, n) rows: a per-wheel factor then broadcasts along the last axis
+        axle_rows = axle.T
+        total = heading.T * drawbar_pull
+        total += axle_rows * forces.lateral_force
         if self.flat:
-            total[:, 2] += normal_force
+            total[2] += normal_force
         else:
-            total += normal_force[:, None] * normal
-        torque = (direction * -forces.resisting_torque)[:, None] * axle
+            total += normal.T * normal_force
+        torque = axle_rows * (direction * forces.resisting_torque)
+        np.negative(torque, out=torque)
         body, world = self.body, pybullet.WORLD_FRAME
         for link, force, point, moment, touching in zip(
-                self.links, total.tolist(), centre.tolist(), torque.tolist(), in_soil.tolist(),
-                strict=True):
+                self.links, total.T.tolist(), centre.tolist(), torque.T.tolist(),
+                in_soil.tolist(), strict=True):
             if touching:  # positional arguments: keyword parsing costs per call
                 pybullet.applyExternalForce(body, link, force, point, world, cid)
                 pybullet.applyExternalTorque(body, link, moment, world, cid)
@@ -303,12 +334,12 @@ class SoftSoilContact:
 
         self.vertical_speed = vertical
         state = self.state
-        state.sinkage = np.maximum(sinkage, 0.0)
+        state.sinkage = np.maximum(sinkage, _ZERO)
         state.slip = slip
         state.slip_angle = slip_angle
         state.normal_force = normal_force
         state.drawbar_pull = drawbar_pull
         state.lateral_force = forces.lateral_force
         state.resisting_torque = forces.resisting_torque
-        state.force = total
+        state.force = total.T
         return state

@@ -31,7 +31,7 @@ from rot_ros.bullet import BulletClient, pybullet, quiet
 from rot_ros.errors import ConfigError
 from rot_ros.rovers import RoverModel
 from rot_ros.rovers.merge import merge_fixed_links
-from rot_ros.rovers.urdf import parse_urdf
+from rot_ros.rovers.urdf import Robot
 from rot_ros.scenario.model import ObstacleSpec, Scenario, TerrainType
 from rot_ros.terrain import ComponentsDB, Obstacle, Relief, make_rock
 from rot_ros.terrain import generators as relief_generators
@@ -73,9 +73,9 @@ def check_display() -> None:
     x11.XCloseDisplay(connection)
 
 
-def physics_urdf(urdf: str, *, visuals: bool) -> str:
+def physics_urdf(robot: Robot, *, visuals: bool) -> str:
     """The URDF PyBullet loads: fixed links merged, visual elements only when wanted."""
-    robot = merge_fixed_links(parse_urdf(urdf))
+    robot = merge_fixed_links(robot)
     if not visuals:
         robot = dataclasses.replace(robot, links=tuple(
             dataclasses.replace(link, visuals=()) for link in robot.links))
@@ -223,7 +223,7 @@ class World:
         fd, path = tempfile.mkstemp(suffix=".urdf", prefix="rot_rover_")
         try:
             with os.fdopen(fd, "w", encoding="utf-8") as handle:
-                handle.write(physics_urdf(model.urdf, visuals=self.visuals))
+                handle.write(physics_urdf(model.robot, visuals=self.visuals))
             # merged fixed links and implicit cylinders make the step several times cheaper
             with quiet():
                 body = p.loadURDF(path, basePosition=(0.0, 0.0, ground + model.base_height_m),
@@ -239,7 +239,7 @@ class World:
             link_index[info[12].decode()] = j
         # axes from the URDF (joint frame = child link frame): PyBullet reports them in the
         # inertial frame, which differs for links with off-diagonal inertia
-        robot = parse_urdf(model.urdf)
+        robot = model.robot
         handles = RoverHandles(
             body=body,
             link_index=link_index,

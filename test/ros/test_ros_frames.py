@@ -32,7 +32,7 @@ def test_link_poses_match_pybullet(concept: str, tmp_path) -> None:
     model = get_concept(concept).build({})
     tree = FrameTree(model.urdf)
     urdf = tmp_path / "rover.urdf"
-    urdf.write_text(physics_urdf(model.urdf, visuals=False))
+    urdf.write_text(physics_urdf(model.robot, visuals=False))
     client = pybullet.connect(pybullet.DIRECT)
     try:
         body = pybullet.loadURDF(str(urdf), basePosition=(0.4, -0.2, 0.7),

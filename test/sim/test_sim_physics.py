@@ -12,6 +12,7 @@ import pytest
 import yaml
 
 from rot_ros.rovers import get_concept
+from rot_ros.rovers.urdf import parse_urdf
 from rot_ros.scenario.loader import load_scenario, parse_scenario
 from rot_ros.sim.evaluate import default_components, evaluate
 from rot_ros.sim.result import Status
@@ -86,7 +87,7 @@ def heavier(model, factor: float):
     assert match is not None
     body_mass = float(match.group(1))
     urdf = model.urdf[:match.start(1)] + repr(body_mass * factor) + model.urdf[match.end(1):]
-    return dataclasses.replace(model, urdf=urdf,
+    return dataclasses.replace(model, robot=parse_urdf(urdf), source_urdf=urdf,
                                mass_kg=model.mass_kg + body_mass * (factor - 1.0))
 
 
