@@ -21,8 +21,15 @@ from rot_ros.terrain import Relief
 from rot_ros.terramechanics import Soil, SoilGrid, WheelSoilContact
 
 # Below this speed [m/s] slip is measured against it, so a wheel at rest has no slip
-# singularity.
+# singularity. Below it too, the soil's tangential forces and moment (those of a rolling
+# wheel: the stresses ahead of it make the compaction resistance) fade in proportion to
+# the speed, their "engagement", relaxed like the slip: a wheel at rest on flat soil feels
+# none, where otherwise the rolling resistance of a wheel that does not roll would push
+# a braked rover about while it settles into the soil.
 SLIP_SPEED_FLOOR = 0.05
+# Rolling speed [m/s] (rim plus centre) a wheel must exceed against its last sense of
+# rolling to reverse it.
+ROLLING_SPEED_HYSTERESIS = 1e-3
 # Distance [m] a wheel rolls while its slip and slip angle settle to new values (the
 # relaxation length of tyre models): the soil's shear builds up over the contact patch,
 # not at once, and an instantaneous slip would make the tangential forces a stiff
@@ -30,8 +37,14 @@ SLIP_SPEED_FLOOR = 0.05
 RELAXATION_LENGTH = 0.05
 # Damping ratio of the wheel's vertical motion on the soil's pressure-sinkage stiffness.
 DAMPING_RATIO = 0.7
-# Soil grid cell [m], and simulated time [s] between two updates of the ruts; each
-# update imprints the stretch each wheel's lowest point covered since the last one.
+# Sinkage [m] over which that damping comes in: a wheel that touches the soil by a
+# hair's breadth must not meet the full damping force of its falling speed (the outcome
+# of a run would jump between designs whose wheels start a hair above or below the soil).
+DAMPING_ONSET = 0.002
+# Soil grid cell [m], and simulated time [s] between two imprints of the ruts; each
+# imprints the stretch each wheel's lowest point covered since the last one. (The ruts
+# ahead of the wheels are read every step: read at this period, their steps made the
+# objectives of neighbouring designs scatter by 10 % and more.)
 GRID_CELL = 0.02
 GRID_UPDATE_PERIOD = 0.2
 
@@ -39,6 +52,8 @@ GRID_UPDATE_PERIOD = 0.2
 _ONE = np.array(1.0)
 _ZERO = np.array(0.0)
 _SLIP_SPEED_FLOOR = np.array(SLIP_SPEED_FLOOR)
+_INVERSE_SLIP_SPEED_FLOOR = np.array(1.0 / SLIP_SPEED_FLOOR)
+_ROLLING_SPEED_HYSTERESIS = np.array(ROLLING_SPEED_HYSTERESIS)
 _MAX_SLIP = np.array(0.95)
 _MIN_SLIP = np.array(-0.95)
 _MIN_DEPTH = np.array(1e-3)  # [m] below which the tangent stiffness is not taken
@@ -120,7 +135,7 @@ class SoftSoilContact:
         n = len(self.links)
         self._relaxation_rate = np.array(-self.time_step / RELAXATION_LENGTH)
         self._step_per_mass = self.time_step / self.vertical_mass
-        self._one_plus_damping_per_mass = 1.0 + self.damping * self._step_per_mass
+        self._damping_onset_rate = np.array(1.0 / DAMPING_ONSET)
         self._reload_patch_step = (soil.reload_stiffness_Pa_m * self.width
                                    * np.sqrt(2.0 * self.radius) * self.time_step)
         self._virgin_stiffness_step = np.array((soil.n + 0.5) * self.time_step)
@@ -134,11 +149,13 @@ class SoftSoilContact:
         self.up = np.tile([0.0, 0.0, 1.0], (n, 1))
         self.rut = np.zeros(n)
         self.in_rut = False
-        self.slips = np.zeros((2, n))  # slip and slip angle, relaxed
-        self._kinematic_slips = np.zeros((2, n))
+        self.slips = np.zeros((3, n))  # slip, slip angle and engagement, relaxed
+        self._kinematic_slips = np.zeros((3, n))
         self._kinematic_rows = tuple(self._kinematic_slips)
         self.vertical_speed = np.zeros(n)
+        self.direction = np.ones(n)  # sense of rolling: forward until a wheel rolls back
         self.update_steps = max(1, round(GRID_UPDATE_PERIOD / self.time_step))
+        self._half_radius = 0.5 * self.radius
         self.imprinted: np.ndarray | None = None
         self.steps = -1
 
@@ -202,8 +219,13 @@ class SoftSoilContact:
         step_per_mass = self._step_per_mass
         predicted = vertical + (vertical - self.vertical_speed)
         predicted -= step_per_mass * self.state.normal_force
-        force = static - (self.damping + stiffness_step) * predicted
-        force /= self._one_plus_damping_per_mass + stiffness_step * step_per_mass
+        resistance = np.minimum(sinkage * self._damping_onset_rate, _ONE)
+        resistance *= self.damping
+        resistance += stiffness_step  # c + k dt
+        force = static - resistance * predicted
+        resistance *= step_per_mass
+        resistance += _ONE
+        force /= resistance
         return np.maximum(force, _ZERO, out=force)
 
     def _imprint(self, bottom: np.ndarray, heading: np.ndarray, sinkage: np.ndarray,
@@ -273,48 +295,57 @@ class SoftSoilContact:
             raise BoggedDownError(f"wheel {deep} sank deeper than its radius (bogged down)")
 
         # the faster of rim and centre sets the sense of rolling (the sign of their sum)
-        # and the slip's reference speed
-        direction = np.copysign(_ONE, rim + forward)
+        # and the slip's reference speed; at rest the last sense holds, so that rounding
+        # noise in the speeds of a wheel at rest does not pick it
+        direction = np.copysign(_ONE, self.direction * _ROLLING_SPEED_HYSTERESIS + rim + forward)
+        self.direction = direction
         magnitude_forward = np.abs(forward)
-        reference = np.maximum(np.abs(rim), magnitude_forward)
-        np.maximum(reference, _SLIP_SPEED_FLOOR, out=reference)
+        speed = np.maximum(np.abs(rim), magnitude_forward)
+        reference = np.maximum(speed, _SLIP_SPEED_FLOOR)
         kinematic = self._kinematic_slips
-        kinematic_slip, kinematic_angle = self._kinematic_rows
+        kinematic_slip, kinematic_angle, kinematic_engagement = self._kinematic_rows
+        np.multiply(speed, _INVERSE_SLIP_SPEED_FLOOR, out=kinematic_engagement)
+        np.minimum(kinematic_engagement, _ONE, out=kinematic_engagement)
         np.subtract(rim, forward, out=kinematic_slip)
         kinematic_slip *= direction
         kinematic_slip /= reference
         np.maximum(kinematic_slip, _MIN_SLIP, out=kinematic_slip)
         np.minimum(kinematic_slip, _MAX_SLIP, out=kinematic_slip)
         np.arctan2(lateral, np.maximum(magnitude_forward, _SLIP_SPEED_FLOOR), out=kinematic_angle)
-        # first-order relaxation over the distance rolled, integrated exactly; slip and
-        # slip angle are the two rows of one array
+        # first-order relaxation over the distance rolled, integrated exactly; slip, slip
+        # angle and engagement are the rows of one array
         settling = np.expm1(reference * self._relaxation_rate)  # -(1 - e^(-x / L))
         slips = self.slips - (kinematic - self.slips) * settling
         self.slips = slips
-        slip, slip_angle = slips
+        slip, slip_angle, engagement = slips
 
         self.steps += 1
         update_grid = self.steps % self.update_steps == 0
-        if update_grid:
-            # the soil a wheel meets lies ahead of its centre
-            ahead = centre + (direction * 0.5 * self.radius)[:, None] * heading
-            self.rut = self.grid.rut_depth_at(ahead[:, 0], ahead[:, 1])
-            self.in_rut = bool(self.rut.any())
+        # the soil a wheel meets lies ahead of its centre; read every step, as the ruts
+        # under a rolling wheel change with every step it rolls
+        ahead = heading * (direction * self._half_radius)[:, None]
+        ahead += centre
+        self.rut = self.grid.rut_depth_at_points(ahead)
+        self.in_rut = np.maximum.reduce(self.rut) > 0.0
         forces = self.contact.forces(sinkage, slip, slip_angle, self.rut)
         in_soil = sinkage > _ZERO
         normal_force = self._normal_force(sinkage, forces.normal_force, vertical)
         normal_force *= in_soil
-        drawbar_pull = direction * forces.drawbar_pull
+        # the rolling wheel's tangential stresses fade out at rest (see SLIP_SPEED_FLOOR)
+        drawbar_pull = direction * engagement
+        resisting_torque = forces.resisting_torque * engagement
+        lateral_force = forces.lateral_force * engagement
+        drawbar_pull *= forces.drawbar_pull
         # force = N normal + DP heading + F_y axle, torque = -T about the spin, per wheel;
         # built as (3, n) rows: a per-wheel factor then broadcasts along the last axis
         axle_rows = axle.T
         total = heading.T * drawbar_pull
-        total += axle_rows * forces.lateral_force
+        total += axle_rows * lateral_force
         if self.flat:
             total[2] += normal_force
         else:
             total += normal.T * normal_force
-        torque = axle_rows * (direction * forces.resisting_torque)
+        torque = axle_rows * (direction * resisting_torque)
         np.negative(torque, out=torque)
         body, world = self.body, pybullet.WORLD_FRAME
         for link, force, point, moment, touching in zip(
@@ -339,7 +370,7 @@ class SoftSoilContact:
         state.slip_angle = slip_angle
         state.normal_force = normal_force
         state.drawbar_pull = drawbar_pull
-        state.lateral_force = forces.lateral_force
-        state.resisting_torque = forces.resisting_torque
+        state.lateral_force = lateral_force
+        state.resisting_torque = resisting_torque
         state.force = total.T
         return state

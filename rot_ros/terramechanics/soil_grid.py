@@ -52,14 +52,17 @@ class SoilGrid:
         self._depth = np.zeros(self.shape)
         self._flat = self._depth.reshape(-1)
         ny, nx = self.shape
-        # Precomputed for rut_depth_at, per axis (x, y) as columns.
-        self._inv_cell = 1.0 / self.cell
-        self._position_shift = np.array([[-x0 / self.cell - 0.5], [-y0 / self.cell - 0.5]])
-        self._last_centre = np.array([[nx - 1.0], [ny - 1.0]])
-        self._last_low = np.array([[max(nx - 2, 0)], [max(ny - 2, 0)]])
-        self._cells_minus_half = np.array([[nx - 0.5], [ny - 0.5]])
+        # Precomputed for rut_depth_at_points, per axis (x, y) along the last axis.
+        self._inv_cell = np.array(1.0 / self.cell)
+        self._position_shift = np.array([-x0 / self.cell - 0.5, -y0 / self.cell - 0.5])
+        self._last_centre = np.array([nx - 1.0, ny - 1.0])
+        self._last_low = np.array([max(nx - 2, 0), max(ny - 2, 0)])
+        self._cells_minus_half = np.array([nx - 0.5, ny - 0.5])
+        self._minus_half = np.array(-0.5)
+        self._zero = np.array(0.0)
         step_x, step_y = int(nx > 1), nx * int(ny > 1)
         self._corner_offsets = np.array([0, step_x, step_y, step_y + step_x])
+        self._row_stride = np.array([1, nx])
 
     @property
     def rut_depth(self) -> np.ndarray:
@@ -82,23 +85,44 @@ class SoilGrid:
         Returns:
             Depths [m], with the broadcast shape of x and y.
         """
-        x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
-        if x.shape != y.shape:  # np.broadcast_arrays costs more than the lookup itself
-            x, y = np.broadcast_arrays(x, y)
-        points = np.stack((x.reshape(-1), y.reshape(-1)))
-        # Positions in cells from the centre of cell [0, 0], per axis (x, y).
-        position = points * self._inv_cell
+        x, y = np.broadcast_arrays(np.asarray(x, dtype=float), np.asarray(y, dtype=float))
+        points = np.column_stack((x.reshape(-1), y.reshape(-1)))
+        return self.rut_depth_at_points(points).reshape(x.shape)
+
+    def rut_depth_at_points(self, points: np.ndarray) -> np.ndarray:
+        """Rut depth at points given as rows (x, y, ...), as :meth:`rut_depth_at`.
+
+        The simulator reads the ruts of all wheels every step through this one: the
+        columns after the first two (a z, say) are ignored, so wheel positions pass as
+        they are.
+
+        Args:
+            points: (n, >= 2) world coordinates [m].
+
+        Returns:
+            (n,) depths [m].
+        """
+        # Positions in cells from the centre of cell [0, 0], columns (x, y).
+        position = points[:, :2] * self._inv_cell
         position += self._position_shift
-        clamped = np.minimum(np.maximum(position, 0.0), self._last_centre)
+        clamped = np.minimum(np.maximum(position, self._zero), self._last_centre)
         low = np.minimum(clamped.astype(np.intp), self._last_low)
         fraction = clamped - low
-        corner = low[1] * self.shape[1] + low[0]
+        corner = low @ self._row_stride
         v00, v01, v10, v11 = self._flat.take(np.add.outer(self._corner_offsets, corner))
-        lower = v00 + fraction[0] * (v01 - v00)
-        upper = v10 + fraction[0] * (v11 - v10)
-        value = lower + fraction[1] * (upper - lower)
-        inside = (position >= -0.5) & (position < self._cells_minus_half)
-        return (value * (inside[0] & inside[1])).reshape(x.shape)
+        along_x = fraction[:, 0]
+        lower = v01 - v00
+        lower *= along_x
+        lower += v00
+        upper = v11 - v10
+        upper *= along_x
+        upper += v10
+        upper -= lower
+        upper *= fraction[:, 1]
+        upper += lower
+        inside = (position >= self._minus_half) & (position < self._cells_minus_half)
+        upper *= inside[:, 0] & inside[:, 1]
+        return upper
 
     def imprint(
         self,
@@ -109,11 +133,15 @@ class SoilGrid:
         length: ArrayLike,
         depth: ArrayLike,
     ) -> None:
-        """Press wheel footprints into the soil: depth = max(existing, new) inside each.
+        """Press wheel footprints into the soil: depth = max(existing, new) under each.
 
         A footprint is a rectangle centred at (x, y), ``length`` along the heading and
-        ``width`` across it; a cell belongs to it when its centre lies inside. Every
-        argument is a number or an array over the wheels.
+        ``width`` across it. A cell takes the footprint's depth times the fraction of the
+        cell it covers (along and across the heading, each a ramp one cell wide about the
+        edge, exact for a footprint aligned with the grid): the ruts then move smoothly
+        with the wheels, and a design whose wheel edges happen to fall on cell centres is
+        not treated differently from its neighbours. Every argument is a number or an
+        array over the wheels.
 
         Args:
             x: World x of each footprint centre [m].
@@ -129,25 +157,26 @@ class SoilGrid:
             values = np.broadcast_arrays(*values)
         x, y, heading, width, length, depth = values
         half_diagonal = 0.5 * np.hypot(width, length)
-        # Every footprint fits in a square window of this many cells around its centre.
-        span = int(np.ceil(2.0 * half_diagonal.max() / self.cell)) + 2
+        # Every footprint, with its edge cells, fits in a square window of this many cells.
+        span = int(np.ceil(2.0 * half_diagonal.max() / self.cell)) + 4
         offsets = np.arange(span) - span // 2
         ny, nx = self.shape
         cx = np.floor((x - self.origin[0]) / self.cell).astype(np.intp)
         cy = np.floor((y - self.origin[1]) / self.cell).astype(np.intp)
         ix = cx[:, None, None] + offsets[None, None, :]  # (wheels, 1, span)
         iy = cy[:, None, None] + offsets[None, :, None]  # (wheels, span, 1)
-        # Cell centres relative to each footprint centre, in the wheel frame.
-        dx = self.origin[0] + (ix + 0.5) * self.cell - x[:, None, None]
-        dy = self.origin[1] + (iy + 0.5) * self.cell - y[:, None, None]
+        # Cell centres relative to each footprint centre, in the wheel frame, in cells.
+        dx = (self.origin[0] + (ix + 0.5) * self.cell - x[:, None, None]) / self.cell
+        dy = (self.origin[1] + (iy + 0.5) * self.cell - y[:, None, None]) / self.cell
         cos_h, sin_h = np.cos(heading)[:, None, None], np.sin(heading)[:, None, None]
-        along = dx * cos_h + dy * sin_h
-        across = dy * cos_h - dx * sin_h
-        inside = (np.abs(along) <= 0.5 * length[:, None, None]) & (
-            np.abs(across) <= 0.5 * width[:, None, None]
-        )
+        along = np.abs(dx * cos_h + dy * sin_h)
+        across = np.abs(dy * cos_h - dx * sin_h)
+        half_cells = 0.5 / self.cell
+        cover = np.clip((length * half_cells + 0.5)[:, None, None] - along, 0.0, 1.0)
+        cover *= np.clip((width * half_cells + 0.5)[:, None, None] - across, 0.0, 1.0)
+        inside = cover > 0.0
         inside &= (ix >= 0) & (ix < nx) & (iy >= 0) & (iy < ny)
         inside &= depth[:, None, None] > 0.0
         wheel, row, column = np.nonzero(inside)
         flat_index = iy[wheel, row, 0] * nx + ix[wheel, 0, column]
-        np.maximum.at(self._flat, flat_index, depth[wheel])
+        np.maximum.at(self._flat, flat_index, depth[wheel] * cover[wheel, row, column])

@@ -150,3 +150,19 @@ def test_soft_soil_carries_the_rover_without_chatter() -> None:
     # the soil carries the weight, and its share does not jump from step to step
     assert abs(support.mean() - weight) < 0.05 * weight
     assert support.std() < 0.15 * weight
+
+
+@pytest.mark.parametrize("concept", ["exomars", "rocker_bogie"])
+def test_neighbouring_designs_get_neighbouring_soft_soil_objectives(concept: str) -> None:
+    """The optimizer compares designs: on soft soil, whose ruts the following wheels meet,
+    a design a hair's breadth from another (even the nominal one, whose wheels start
+    exactly on the soil) must score as that one, and a millimetre's change of the wheels
+    must move the objectives by far less than the design changes they are to tell apart."""
+    nominal = get_concept(concept).parameters["wheel_radius"].nominal
+    hair = evaluate(concept, {"wheel_radius": nominal * (1 + 1e-9)}, "C").objectives
+    for name, value in evaluate(concept, {}, "C").objectives.items():
+        assert hair[name] == pytest.approx(value, rel=1e-4), name
+    powers = [evaluate(concept, {"wheel_radius": radius}, "C").objectives["average_power"]
+              for radius in np.linspace(nominal - 0.002, nominal + 0.002, 5)]
+    steps = np.abs(np.diff(powers)) / np.mean(powers)
+    assert steps.max() < 0.03, powers

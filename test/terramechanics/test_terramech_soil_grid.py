@@ -18,25 +18,46 @@ def _centres(grid: SoilGrid) -> tuple[np.ndarray, np.ndarray]:
     return np.meshgrid(x, y)
 
 
-def test_imprint_fills_the_footprint_rectangle_only() -> None:
+def _covered_fraction(distance: np.ndarray, half_size: float, cell: float) -> np.ndarray:
+    """Fraction of a cell, along one axis, inside [-half_size, half_size] (cell centre at
+    ``distance`` from the middle)."""
+    low = np.maximum(distance - cell / 2, -half_size)
+    high = np.minimum(distance + cell / 2, half_size)
+    return np.clip(high - low, 0.0, None) / cell
+
+
+def test_imprint_covers_the_footprint_rectangle_cell_by_cell() -> None:
     grid = SoilGrid((-1.0, -1.0), 0.02, (100, 100))
     grid.imprint(0.0, 0.0, 0.0, width=0.11, length=0.29, depth=0.03)
     x, y = _centres(grid)
-    inside = (np.abs(x) <= 0.145) & (np.abs(y) <= 0.055)
-    assert np.all(grid.rut_depth[inside] == 0.03)
-    assert np.all(grid.rut_depth[~inside] == 0.0)
-    assert inside.sum() == 14 * 6  # centres at +-0.01, +-0.03, ... inside the rectangle
+    # each cell takes the depth times the fraction of it under the footprint
+    expected = 0.03 * _covered_fraction(x, 0.145, 0.02) * _covered_fraction(y, 0.055, 0.02)
+    np.testing.assert_allclose(grid.rut_depth, expected, atol=1e-15)
+    assert np.count_nonzero(np.isclose(grid.rut_depth, 0.03)) == 14 * 4  # wholly inside
+    # the rut's volume is the footprint's
+    assert grid.rut_depth.sum() * 0.02**2 == pytest.approx(0.03 * 0.11 * 0.29)
+
+
+def test_ruts_move_smoothly_with_the_footprint() -> None:
+    """A wheel a hair's breadth to one side leaves a rut a hair's breadth different,
+    even where its edge falls on a row of cell centres (here the edge y = 0.05)."""
+    ruts = []
+    for shift in (0.0, 1e-9, -1e-9):
+        grid = SoilGrid((-1.0, -1.0), 0.02, (100, 100))
+        grid.imprint(0.0, shift, 0.0, width=0.1, length=0.3, depth=0.03)
+        ruts.append(grid.rut_depth)
+    assert np.abs(ruts[1] - ruts[0]).max() < 1e-8
+    assert np.abs(ruts[2] - ruts[0]).max() < 1e-8
 
 
 def test_footprint_turns_with_the_heading() -> None:
     grid = SoilGrid((-1.0, -1.0), 0.02, (100, 100))
     grid.imprint(0.0, 0.0, math.pi / 2, width=0.11, length=0.29, depth=0.03)
     x, y = _centres(grid)
-    inside = (np.abs(y) <= 0.145) & (np.abs(x) <= 0.055)  # length now along y
-    assert np.all(grid.rut_depth[inside] == 0.03)
-    assert np.all(grid.rut_depth[~inside] == 0.0)
+    expected = 0.03 * _covered_fraction(y, 0.145, 0.02) * _covered_fraction(x, 0.055, 0.02)
+    np.testing.assert_allclose(grid.rut_depth, expected, atol=1e-15)  # length now along y
     diagonal = SoilGrid((-1.0, -1.0), 0.02, (100, 100))
-    diagonal.imprint(0.0, 0.0, math.pi / 4, width=0.04, length=0.6, depth=0.01)
+    diagonal.imprint(0.0, 0.0, math.pi / 4, width=0.1, length=0.8, depth=0.01)
     assert diagonal.rut_depth_at(0.2, 0.2)[()] == pytest.approx(0.01)
     assert diagonal.rut_depth_at(0.2, -0.2)[()] == 0.0
 
@@ -74,7 +95,7 @@ def test_many_wheels_at_once_equal_one_at_a_time() -> None:
 
 def test_reading_is_bilinear_between_cell_centres_and_zero_outside() -> None:
     grid = SoilGrid((0.0, 0.0), 0.1, (10, 10))
-    grid.imprint(0.55, 0.55, 0.0, 0.09, 0.09, 0.02)  # exactly cell [5, 5]
+    grid.imprint(0.55, 0.55, 0.0, 0.1, 0.1, 0.02)  # exactly cell [5, 5]
     assert grid.rut_depth[5, 5] == 0.02 and grid.rut_depth.sum() == pytest.approx(0.02)
     at_centre, half_way, quarter = grid.rut_depth_at([0.55, 0.6, 0.55], [0.55, 0.55, 0.575])
     assert at_centre == pytest.approx(0.02)
@@ -85,9 +106,11 @@ def test_reading_is_bilinear_between_cell_centres_and_zero_outside() -> None:
 
 def test_footprints_off_the_grid_are_clipped() -> None:
     grid = SoilGrid((0.0, 0.0), 0.1, (5, 5))
-    grid.imprint([0.0, 10.0], [0.0, 10.0], 0.0, 0.35, 0.35, 0.02)
-    assert grid.rut_depth[0, 0] == 0.02 and grid.rut_depth[1, 1] == 0.02
-    assert grid.rut_depth.sum() == pytest.approx(4 * 0.02)
+    grid.imprint([0.0, 10.0], [0.0, 10.0], 0.0, 0.3, 0.3, 0.02)
+    assert grid.rut_depth[0, 0] == 0.02 and grid.rut_depth[1, 0] == pytest.approx(0.01)
+    assert grid.rut_depth[1, 1] == pytest.approx(0.005)
+    # the quarter of the footprint on the grid: 0.15 m x 0.15 m of it
+    assert grid.rut_depth.sum() * 0.1**2 == pytest.approx(0.02 * 0.15**2)
 
 
 def test_rut_depth_is_read_only() -> None:
