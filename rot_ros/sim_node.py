@@ -15,7 +15,7 @@ Both modes publish telemetry (:mod:`rot_ros.ros.telemetry`): drive mode always,
 evaluate mode for the goals that ask for it (``telemetry`` field of the goal) while
 somebody listens, at ``telemetry_rate_hz`` per simulated second. Parameters (``ros2 param
 describe`` shows them): ``scenario``, ``worker``, ``mode``, ``telemetry_rate_hz``,
-``constraints``, ``heartbeat_period_s``, ``rover``, ``parameter_names``,
+``constraints``, ``heartbeat_period_s``, ``stall_timeout_s``, ``rover``, ``parameter_names``,
 ``parameter_values``, ``real_time_factor``, ``cmd_vel_timeout_s``, ``parent_pid``.
 """
 
@@ -33,7 +33,7 @@ from rclpy.task import Future
 from rot_ros.errors import ConfigError
 from rot_ros.ros.convert import parameters_mapping
 from rot_ros.ros.drive import DriveController
-from rot_ros.ros.evaluation_server import EvaluationServer
+from rot_ros.ros.evaluation_server import STALL_TIMEOUT_S, EvaluationServer
 from rot_ros.ros.names import sim_namespace
 from rot_ros.ros.parameters import (
     declare_float,
@@ -63,6 +63,8 @@ class SimNodeSettings:
         telemetry_rate_hz: Telemetry messages per simulated second (0 = none).
         constraints: Study constraints, or None for the concept defaults.
         heartbeat_period_s: Seconds between two heartbeats.
+        stall_timeout_s: Seconds a running evaluation may make no progress before the
+            heartbeat is withheld (evaluate mode).
         rover: Concept of the driven design (drive mode).
         design: Parameters of the driven design (drive mode; missing = nominal).
         real_time_factor: Simulated seconds per wall second (drive mode).
@@ -76,6 +78,7 @@ class SimNodeSettings:
     telemetry_rate_hz: float
     constraints: Constraints | None
     heartbeat_period_s: float
+    stall_timeout_s: float
     rover: str
     design: dict[str, float]
     real_time_factor: float
@@ -125,6 +128,10 @@ def declare_settings(node: Node) -> SimNodeSettings:
                                  "'{min_ground_clearance_m: 0.25}'; empty: concept defaults")
     heartbeat = declare_float(node, "heartbeat_period_s", 1.0,
                               "seconds between two heartbeats on /rot/workers", positive=True)
+    stall = declare_float(node, "stall_timeout_s", STALL_TIMEOUT_S,
+                          "seconds a running evaluation may go without progress before the "
+                          "heartbeat is withheld (the worker then counts as hung)",
+                          positive=True)
     rover = declare_string(node, "rover", "exomars",
                            "drive mode: rover concept (exomars, rocker_bogie, template path)")
     names = declare_list(node, "parameter_names", Parameter.Type.STRING_ARRAY,
@@ -141,7 +148,8 @@ def declare_settings(node: Node) -> SimNodeSettings:
                          "(0: never)", high=2**31 - 1)
     return SimNodeSettings(
         scenario=load_scenario(scenario), worker=worker, mode=mode, telemetry_rate_hz=rate,
-        constraints=parse_constraints(constraints), heartbeat_period_s=heartbeat, rover=rover,
+        constraints=parse_constraints(constraints), heartbeat_period_s=heartbeat,
+        stall_timeout_s=stall, rover=rover,
         design=dict(parameters_mapping(names, values)), real_time_factor=real_time,
         cmd_vel_timeout_s=timeout, parent_pid=parent)
 
@@ -183,7 +191,8 @@ class SimNode(Node):
         else:
             self.server = EvaluationServer(
                 self, settings.scenario, settings.worker, constraints=settings.constraints,
-                telemetry=telemetry, heartbeat_period=settings.heartbeat_period_s)
+                telemetry=telemetry, heartbeat_period=settings.heartbeat_period_s,
+                stall_timeout=settings.stall_timeout_s)
         watch_parent(self, settings.parent_pid, self._finish)
         self.get_logger().info(
             f"{settings.mode} mode, scenario {settings.scenario.id} "

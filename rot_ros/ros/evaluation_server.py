@@ -9,6 +9,10 @@ stops its simulation at the next sample.
 The heartbeat (:class:`rot_interfaces.msg.WorkerStatus` on :data:`~rot_ros.ros.names.
 WORKERS_TOPIC`, latched) is published at start, on every change of state, and every
 ``heartbeat_period`` seconds; an optimizer that stops hearing it treats the worker as gone.
+An evaluation that makes no progress (no simulation sample) for ``stall_timeout`` seconds
+has hung (a deadlock, a stuck library call): the heartbeat is then withheld, so that the
+optimizer sends the job elsewhere and ``rot optimize`` kills and restarts the worker,
+just as when the whole process hangs. It resumes should the evaluation move again.
 
 Telemetry is published for the goals that ask for it (``telemetry`` field) while somebody
 listens; when a recorder is on the graph, such a goal waits (at most
@@ -44,8 +48,9 @@ from rot_ros.sim.world import build_relief
 
 FEEDBACK_PERIOD = 0.5
 """Wall-clock time [s] between two feedback messages of a goal."""
-RECORDER_WAIT = 2.0
-"""Seconds a telemetry goal waits for a recorder to subscribe to the telemetry topics."""
+RECORDER_WAIT = 10.0
+"""Seconds a telemetry goal waits for a recorder to subscribe to the telemetry topics (on a
+loaded machine discovery takes seconds; a run that starts before loses its first samples)."""
 STOPPING_ACK_S = 2.0
 """Seconds the ``stopping`` heartbeat may take to reach its subscribers at shutdown."""
 GOAL_REQUESTS_KEPT = 1000
@@ -54,6 +59,8 @@ unanswered; every request must be accepted or rejected)."""
 RESULT_KEPT_S = 60
 """Seconds a finished goal's result stays available (rclpy keeps 15 min by default, which
 holds every goal of a busy worker in memory)."""
+STALL_TIMEOUT_S = 30.0
+"""Default seconds without progress after which a running evaluation counts as hung."""
 CANCELLED = "cancelled"
 """Message of the result of a cancelled or interrupted evaluation."""
 
@@ -70,12 +77,15 @@ class EvaluationServer:
         constraints: Design constraints (the study's), or None for the concept defaults.
         telemetry: Telemetry publisher, or None for no telemetry.
         heartbeat_period: Seconds between two heartbeats.
+        stall_timeout: Seconds a running evaluation may go without progress before the
+            heartbeat is withheld.
         evaluator: The evaluation function (:func:`rot_ros.sim.evaluate.evaluate`).
     """
 
     def __init__(self, node: Node, scenario: Scenario, worker: int, *,
                  constraints: Constraints | None, telemetry: RoverTelemetry | None,
-                 heartbeat_period: float, evaluator: Evaluator = evaluate) -> None:
+                 heartbeat_period: float, stall_timeout: float = STALL_TIMEOUT_S,
+                 evaluator: Evaluator = evaluate) -> None:
         self.node = node
         self.scenario = scenario
         self.worker = worker
@@ -89,13 +99,16 @@ class EvaluationServer:
         self._idle = threading.Event()
         self._idle.set()
         self.evaluations = 0
+        self.stall_timeout = stall_timeout
+        self._progress = time.monotonic()  # last sign of life of the running evaluation
+        self._stalled = False
         self._status = node.create_publisher(WorkerStatus, names.WORKERS_TOPIC, qos.latched())
         self._server = ActionServer(
             node, Evaluate, "evaluate", execute_callback=self._execute,
             goal_callback=self._on_goal, cancel_callback=self._on_cancel,
             callback_group=ReentrantCallbackGroup(), result_timeout=RESULT_KEPT_S,
             goal_service_qos_profile=qos.requests(GOAL_REQUESTS_KEPT))
-        self._timer = node.create_timer(heartbeat_period, self.publish_status,
+        self._timer = node.create_timer(heartbeat_period, self._beat,
                                         callback_group=MutuallyExclusiveCallbackGroup())
         self.publish_status()
 
@@ -106,6 +119,20 @@ class EvaluationServer:
         if self._stopping.is_set():
             return WorkerStatus.STATE_STOPPING
         return WorkerStatus.STATE_BUSY if self._busy else WorkerStatus.STATE_IDLE
+
+    def _beat(self) -> None:
+        """The periodic heartbeat, withheld while a running evaluation has hung."""
+        stalled = self._busy and time.monotonic() - self._progress > self.stall_timeout
+        if stalled != self._stalled:
+            self._stalled = stalled
+            if stalled:
+                self.node.get_logger().error(
+                    f"the running evaluation made no progress for {self.stall_timeout:g} s: "
+                    f"withholding the heartbeat (this worker counts as hung)")
+            else:
+                self.node.get_logger().warning("the evaluation moves again: heartbeat resumed")
+        if not stalled:
+            self.publish_status()
 
     def publish_status(self) -> None:
         """Publish the heartbeat now."""
@@ -122,6 +149,7 @@ class EvaluationServer:
                 return GoalResponse.REJECT
             self._busy = True
             self._idle.clear()
+            self._progress = time.monotonic()
         return GoalResponse.ACCEPT
 
     def _on_cancel(self, goal_handle: ServerGoalHandle) -> CancelResponse:
@@ -168,8 +196,10 @@ class EvaluationServer:
             return EvaluationResult(scenario=self.scenario.id, status=Status.ERROR,
                                     message=str(error))
         observer = self._observer(goal_handle, self._telemetry_for(request, design))
+        self._progress = time.monotonic()  # waiting for a recorder is not a hang
 
-        def should_stop() -> bool:
+        def should_stop() -> bool:  # polled at every sample
+            self._progress = time.monotonic()
             return goal_handle.is_cancel_requested or self._stopping.is_set()
 
         return self.evaluator(design.concept, design.parameters, self.scenario,

@@ -53,7 +53,7 @@ from rot_ros.ros import names, qos
 from rot_ros.ros.convert import time_msg
 from rot_ros.ros.frames import FrameTree, Transform, quaternion_conjugate, rotate_vector
 from rot_ros.ros.markers import delete_all, rut_grid_marker, rut_track_markers, terrain_marker
-from rot_ros.rovers import RoverModel
+from rot_ros.rovers import WHEEL_ORDER, RoverModel
 from rot_ros.sim.trace import Sample
 from rot_ros.terrain import Relief
 from rot_ros.terramechanics import SoilGrid
@@ -68,8 +68,9 @@ RUTS_PERIOD = 1.0
 FORCE_ARROW_SCALE = 0.002
 """Length [m] of a contact force arrow per newton."""
 FORCE_COLOR = (0.9, 0.15, 0.1, 1.0)
-TELEMETRY_DEPTH = 100
-"""Samples kept per telemetry publisher for a subscriber that lags (e.g. a recorder)."""
+TELEMETRY_DEPTH = 1000
+"""Samples kept per telemetry publisher for a subscriber that lags (e.g. a recorder): a run
+publishes faster than real time, a long one at 10 Hz in a fraction of a second."""
 
 
 def _transform_msg(transform: Transform, stamp) -> TransformStamped:
@@ -149,6 +150,10 @@ class RoverTelemetry:
         self._forces = node.create_publisher(MarkerArray, topic("contact_forces"), sampled)
         self._ruts = node.create_publisher(MarkerArray, topic("ruts"), qos.telemetry(10))
         self._wheel_publishers: dict[str, Publisher] = {}
+        # every wheel a rover can have, now: a recorder then subscribes while the node
+        # starts, not while the first telemetry goal waits for it
+        for wheel in WHEEL_ORDER:
+            self._add_wheel_publisher(wheel)
         self._frames: FrameTree | None = None
         self._wheels: list[str] = []
         self._widths: list[float] = []
@@ -171,13 +176,16 @@ class RoverTelemetry:
         """Whether anyone listens to any telemetry topic (else a run can skip telemetry)."""
         return any(_listened(p) for p in self._publishers())
 
+    def _add_wheel_publisher(self, wheel: str) -> None:
+        self._wheel_publishers[wheel] = self.node.create_publisher(
+            WrenchStamped, self._topic(f"wheel_forces/{wheel}"), qos.telemetry(TELEMETRY_DEPTH))
+
     def prepare(self, model: RoverModel) -> None:
-        """Create the wheel force publishers of a rover (before :meth:`wait_for_recorder`)."""
+        """Make sure the wheel force publishers of a rover exist (before
+        :meth:`wait_for_recorder`)."""
         for wheel in model.wheels:
             if wheel.name not in self._wheel_publishers:
-                self._wheel_publishers[wheel.name] = self.node.create_publisher(
-                    WrenchStamped, self._topic(f"wheel_forces/{wheel.name}"),
-                    qos.telemetry(TELEMETRY_DEPTH))
+                self._add_wheel_publisher(wheel.name)
 
     def recorder_present(self) -> bool:
         """Whether a recorder node is on the graph."""

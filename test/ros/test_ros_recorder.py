@@ -173,18 +173,27 @@ def test_extract_is_one_evaluation_on_simulated_time(run, tmp_path, graph_env,
     assert report["errors"] == [] and report["decoded"] == len(messages)
 
 
+def _design_without_telemetry(run) -> str:
+    """A counted design that is neither the nominal nor the replayed optimum."""
+    summary = json.loads((run / "summary.json").read_text())
+    optimum = selected_optimum(summary["pareto"])["design_id"]
+    return next(design for design in ("g001-000", "g001-001") if design != optimum)
+
+
 @pytest.mark.parametrize("args, fragment", [
     (["--design", "g009-009", "--scenario", "C"], "design 'g009-009' is not in"),
     (["--design", "nominal", "--scenario", "Z"], "scenario 'Z' is not in"),
-    (["--design", "g001-000", "--scenario", "C"], "no telemetry of design 'g001-000'"),
+    (["--design", "{plain}", "--scenario", "C"], "no telemetry of design '{plain}'"),
 ])
 def test_extract_errors_are_one_line(run, tmp_path, graph_env, args, fragment) -> None:
+    plain = _design_without_telemetry(run)
+    args = [arg.format(plain=plain) for arg in args]
     result = rot(["extract", str(run / "run.mcap"), *args, "-o", str(tmp_path / "x.mcap")],
                  graph_env)
     assert result.returncode == 2
     lines = result.stderr.strip().splitlines()
     assert len(lines) == 1 and lines[0].startswith("rot extract: error: ")
-    assert fragment in lines[0]
+    assert fragment.format(plain=plain) in lines[0]
     result = rot(["extract", str(run / "summary.json"), "--design", "nominal", "--scenario",
                   "C", "-o", str(tmp_path / "x.mcap")], graph_env)
     assert result.returncode == 2 and "is not an MCAP file" in result.stderr
