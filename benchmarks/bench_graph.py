@@ -47,6 +47,7 @@ from rot_ros.ros import names, qos
 from rot_ros.ros.processes import (
     DISCOVERY_RANGE_ENV,
     ProcessGroup,
+    default_domain_id,
     graph_environment,
     node_command,
 )
@@ -200,7 +201,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--generations", type=int, default=3,
                         help="generations of the parallel-efficiency study")
     args = parser.parse_args(argv)
-    domain = 150 + os.getpid() % 50
+    domain = default_domain_id()
     report: dict[str, object] = {
         "overhead": measure_overhead(args.scenario, args.repeats, domain),
         "parallel": measure_parallel(domain, args.population, args.generations),

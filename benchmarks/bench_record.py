@@ -36,7 +36,12 @@ import yaml
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from rot_ros.record.inspect import describe
-from rot_ros.ros.processes import ProcessGroup, graph_environment, node_command
+from rot_ros.ros.processes import (
+    SAFE_DOMAIN_IDS,
+    ProcessGroup,
+    graph_environment,
+    node_command,
+)
 
 ROOT = Path(__file__).resolve().parents[1]
 OVERHEAD_TARGET = 0.05
@@ -59,7 +64,7 @@ def write_study(path: Path) -> Path:
 def run_graph(study: Path, scenarios: list[str], out: Path, *, record: bool,
               policy: str) -> dict:
     """Run a study over its own graph; return its timing, evaluations and MCAP size."""
-    env = graph_environment(random.randint(110, 200))
+    env = graph_environment(random.choice(SAFE_DOMAIN_IDS))
     started = time.monotonic()
     with ProcessGroup(env, out / "logs") as group:
         for scenario in scenarios:

@@ -4,12 +4,11 @@ from __future__ import annotations
 
 import argparse
 import json
-import math
 import sys
 from pathlib import Path
 
+from rot_ros.commands.options import parse_assignment
 from rot_ros.config import Fields, check_number, read_yaml_mapping
-from rot_ros.errors import ConfigError
 from rot_ros.rovers import get_concept
 from rot_ros.scenario.loader import check_components, load_scenario, scenario_files
 from rot_ros.sim.evaluate import default_components, evaluate
@@ -37,20 +36,6 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("--gui", action="store_true",
                         help="show the simulation in a PyBullet window (needs a display)")
     parser.set_defaults(func=run)
-
-
-def parse_assignment(text: str) -> tuple[str, float]:
-    """Split ``NAME=VALUE`` into a name and a finite number."""
-    name, sep, value = text.partition("=")
-    if not sep or not name.strip():
-        raise ConfigError(f"--set takes NAME=VALUE, got {text!r}")
-    try:
-        number = float(value)
-    except ValueError:
-        raise ConfigError(f"--set {name}: {value!r} is not a number") from None
-    if not math.isfinite(number):
-        raise ConfigError(f"--set {name}: value must be finite, got {value!r}")
-    return name.strip(), number
 
 
 def read_design(path: str) -> tuple[str | None, dict[str, float]]:

@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import json
 
+from rot_ros.commands.options import parse_assignment
 from rot_ros.errors import ConfigError
 from rot_ros.rovers import RoverConcept, RoverModel, check_constraints, concept_names, get_concept
 
@@ -59,14 +60,7 @@ def parse_assignments(items: list[str]) -> dict[str, float]:
     """
     values: dict[str, float] = {}
     for item in items:
-        name, sep, text = item.partition("=")
-        name = name.strip()
-        try:
-            if not sep or not name:
-                raise ValueError(item)
-            value = float(text)
-        except ValueError:
-            raise ConfigError(f"--set expects NAME=VALUE with a number, got {item!r}") from None
+        name, value = parse_assignment(item)
         if name in values:
             raise ConfigError(f"--set gives parameter {name!r} twice")
         values[name] = value

@@ -7,11 +7,11 @@ building the ``rot`` parser stays fast for every other command.
 from __future__ import annotations
 
 import argparse
-import math
 from collections.abc import Callable
 from pathlib import Path, PurePath
 from typing import TYPE_CHECKING
 
+from rot_ros.commands.options import parse_number
 from rot_ros.errors import ConfigError
 
 if TYPE_CHECKING:
@@ -26,16 +26,7 @@ RELIEF_OUTPUT_SUFFIXES = (".npz", ".npy")
 
 def _number(option: str, text: str | None, integer: bool = False) -> float | int | None:
     """Parse an option value; None stays None (option not given)."""
-    if text is None:
-        return None
-    try:
-        value = int(text) if integer else float(text)
-    except ValueError:
-        kind = "an integer" if integer else "a number"
-        raise ConfigError(f"{option} must be {kind}, got {text!r}") from None
-    if not math.isfinite(value):
-        raise ConfigError(f"{option} must be finite, got {text!r}")
-    return value
+    return None if text is None else parse_number(text, option, integer=integer)
 
 
 def _output_path(

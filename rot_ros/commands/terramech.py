@@ -9,6 +9,7 @@ from pathlib import Path
 
 import numpy as np
 
+from rot_ros.commands.options import parse_number
 from rot_ros.errors import ConfigError
 from rot_ros.terramechanics import (
     DATABASE_PATH,
@@ -100,13 +101,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
 def _number(text: str | None, option: str) -> float:
     if text is None:
         raise ConfigError(f"{option} is required")
-    try:
-        value = float(text)
-    except ValueError:
-        raise ConfigError(f"{option} must be a number, got {text!r}") from None
-    if not math.isfinite(value):
-        raise ConfigError(f"{option} must be finite, got {text!r}")
-    return value
+    return parse_number(text, option)
 
 
 def _positive(text: str | None, option: str) -> float:

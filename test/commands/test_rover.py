@@ -63,9 +63,9 @@ def test_show_accepts_a_template_path(rot, capsys):
 @pytest.mark.parametrize(("arguments", "message"), [
     (["--rover", "curiosity"], "unknown rover 'curiosity'"),
     (["--rover", "exomars", "--set", "wheel_radius=0.5"], r"'wheel_radius' = 0.5 is outside"),
-    (["--rover", "exomars", "--set", "wheel_radius=nan"], "'wheel_radius' must be finite"),
-    (["--rover", "exomars", "--set", "wheel_radius"], "expects NAME=VALUE"),
-    (["--rover", "exomars", "--set", "wheel_radius=big"], "expects NAME=VALUE"),
+    (["--rover", "exomars", "--set", "wheel_radius=nan"], "wheel_radius: value must be finite"),
+    (["--rover", "exomars", "--set", "wheel_radius"], "--set takes NAME=VALUE"),
+    (["--rover", "exomars", "--set", "wheel_radius=big"], "'big' is not a number"),
     (["--rover", "exomars", "--set", "tyre=0.1"], "unknown parameter 'tyre'"),
     (["--rover", "missing.yaml"], "does not exist"),
     (["--rover", "exomars", "--urdf", "/nonexistent/dir/x.urdf"], "cannot write URDF"),
