@@ -8,7 +8,8 @@ Run ``python benchmarks/bench_graph.py`` for a short report, ``--json`` for one 
   node process (Evaluate action round trip seen by a client), medians over repeats; once
   with nobody listening to the telemetry and once with a subscriber on every telemetry
   topic (then the messages are built and sent).
-- *parallel*: ``rot optimize`` on a one-scenario study with two workers; its
+- *parallel*: ``rot optimize`` on a one-scenario study with two workers and the reference
+  study's population (40), without telemetry and with the default policy; its
   ``parallel_efficiency`` is the sum of evaluation wall times over wall time x
   min(workers, cores).
 """
@@ -156,7 +157,10 @@ def _rot_optimize(args: list[str], domain_id: int, out: Path) -> dict:
 
 
 def measure_parallel(domain_id: int, population: int, generations: int) -> dict[str, object]:
-    """``rot optimize`` with two workers of one scenario."""
+    """``rot optimize`` with two workers of one scenario, without telemetry (what the
+    figure is about: keeping the workers busy) and with the default policy (whose nominal
+    and replay each run on one worker while the other waits)."""
+    figures: dict[str, object] = {}
     with tempfile.TemporaryDirectory() as folder:
         study = Path(folder) / "parallel.yaml"
         study.write_text(yaml.safe_dump({
@@ -165,14 +169,22 @@ def measure_parallel(domain_id: int, population: int, generations: int) -> dict[
                            "vehicle_track": {"low": 0.9, "high": 1.1}},
             "scenarios": ["C"], "population": population, "generations": generations,
             "seed": 1}), encoding="utf-8")
-        summary = _rot_optimize([str(study), "--workers", "2"], domain_id,
-                                Path(folder) / "out")
-    return {"scenario": "C", "workers": summary["workers"], "cpu_cores": summary["cpu_cores"],
-            "population": population, "generations": generations,
-            "evaluations": summary["evaluations"], "dispatched": summary["dispatched"],
-            "wall_time_s": summary["wall_time_s"],
-            "parallel_efficiency": summary["parallel_efficiency"],
-            "target": EFFICIENCY_TARGET}
+        for policy in ("none", "nominal+best"):
+            summary = _rot_optimize([str(study), "--workers", "2", "--telemetry", policy],
+                                    domain_id, Path(folder) / f"out_{policy}")
+            if not figures:
+                figures = {"scenario": "C", "workers": summary["workers"],
+                           "cpu_cores": summary["cpu_cores"], "population": population,
+                           "generations": generations, "telemetry": policy,
+                           "evaluations": summary["evaluations"],
+                           "dispatched": summary["dispatched"],
+                           "wall_time_s": summary["wall_time_s"],
+                           "parallel_efficiency": summary["parallel_efficiency"],
+                           "target": EFFICIENCY_TARGET}
+            else:
+                figures["parallel_efficiency_default_telemetry"] = \
+                    summary["parallel_efficiency"]
+    return figures
 
 
 def measure_reference(domain_id: int) -> dict[str, object]:
@@ -196,8 +208,9 @@ def main(argv: list[str] | None = None) -> int:
                         help="also time the reference ExoMars study (about 20 minutes)")
     parser.add_argument("--scenario", default="C", help="scenario of the overhead figure")
     parser.add_argument("--repeats", type=int, default=9, help="round trips per variant")
-    parser.add_argument("--population", type=int, default=16,
-                        help="population of the parallel-efficiency study")
+    parser.add_argument("--population", type=int, default=40,
+                        help="population of the parallel-efficiency study (the reference "
+                             "study's)")
     parser.add_argument("--generations", type=int, default=3,
                         help="generations of the parallel-efficiency study")
     args = parser.parse_args(argv)

@@ -177,6 +177,15 @@ class OptimizerNode(Node):
             self, "discovery_timeout_s", 60.0,
             "seconds to wait for a worker of every scenario (also when all of a scenario's "
             "workers are gone)", positive=True)
+        self.expected_workers = declare_int(
+            self, "expected_workers", 1,
+            "workers per scenario to wait for (at most workers_wait_s) before the study "
+            "starts; it starts with fewer, and uses workers whenever they come", low=1,
+            high=1000)
+        self.workers_wait = declare_float(
+            self, "workers_wait_s", 10.0,
+            "seconds to wait for expected_workers per scenario once each has one",
+            positive=True)
         self.resume = declare_bool(self, "resume", False,
                                    "continue from out/checkpoint.json when it exists")
         parent_pid = declare_int(self, "parent_pid", 0,
@@ -363,6 +372,9 @@ class OptimizerNode(Node):
                                f"scenario:={self.study.scenario(gone[0]).source}")
 
     def _require_workers(self, scenario_ids: Sequence[str]) -> None:
+        """Wait for a worker of every scenario, then briefly for all expected ones: a study
+        that starts with one of several workers keeps the others idle until they are
+        discovered."""
         missing = self.dispatcher.wait_for_workers(scenario_ids, self.discovery_timeout,
                                                    self._stop)
         if missing and not self._stop.is_set():
@@ -370,7 +382,13 @@ class OptimizerNode(Node):
                            f"{self.discovery_timeout:g} s (start them with: ros2 run rot_ros "
                            f"sim_node --ros-args -p scenario:="
                            f"{self.study.scenario(missing[0]).source})")
-
+        if self.expected_workers > 1:
+            short = self.dispatcher.wait_for_workers(scenario_ids, self.workers_wait,
+                                                     self._stop, count=self.expected_workers)
+            if short and not self._stop.is_set():
+                self.get_logger().warning(
+                    f"fewer than {self.expected_workers} workers of scenario(s) "
+                    f"{', '.join(short)} after {self.workers_wait:g} s; starting anyway")
     def _run_generation(self, optimization: Optimization, candidates: list[Candidate]
                         ) -> list[JobKey]:
         """Publish the designs, settle the infeasible ones here, dispatch the rest.

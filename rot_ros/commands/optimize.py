@@ -327,7 +327,7 @@ class GraphSupervisor:
             "study": str(path), "out": str(out), "population": study.population,
             "generations": study.generations, "seed": study.seed,
             "job_timeout_s": float(args.job_timeout), "resume": bool(args.resume),
-            "heartbeat_timeout_s": silence,
+            "heartbeat_timeout_s": silence, "expected_workers": args.workers,
             "telemetry": args.telemetry, "record": recording, "parent_pid": me})
         self.recorder_command = node_command(RECORDER_MODULE, {
             "out": str(out / "run.mcap"), "study": str(path), "telemetry": args.telemetry,

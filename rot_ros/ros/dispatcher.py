@@ -2,8 +2,12 @@
 
 Workers are known only through their heartbeats on :data:`~rot_ros.ros.names.WORKERS_TOPIC`
 (scenario, action name, state). A job goes to an idle worker of its scenario, the one that
-has been idle longest, so that load spreads over several workers of a scenario. A job is
-tried again, on any worker, when
+has been idle longest, so that load spreads over several workers of a scenario. While
+every worker of a scenario is busy and at least as many of its jobs wait as it has
+workers, each worker also gets the next job in advance: it waits in the worker's queue
+and starts the moment the running one ends, without the round trip of a result and a new
+goal between them (about 5 % of an evaluation of a fraction of a second). A job is tried
+again, on any worker, when
 
 - its worker's heartbeat goes stale or says ``stopping`` (the worker died or left), or
   keeps saying ``idle`` without the result (the worker was restarted),
@@ -88,7 +92,7 @@ class Worker:
         client: Action client to it.
         state: Last announced state.
         heard: When its last heartbeat arrived (monotonic) [s].
-        job: Job it runs for us, if any.
+        jobs: Jobs it runs or holds queued for us, oldest first.
         free_since: When it last became free (monotonic) [s].
         blocked_until: Left alone until then (monotonic) [s].
         wait_for_idle_after: A given-up job may still run on it: wait for a heartbeat that
@@ -102,7 +106,7 @@ class Worker:
     client: ActionClient
     state: str = WorkerStatus.STATE_IDLE
     heard: float = 0.0
-    job: JobKey | None = None
+    jobs: list[JobKey] = field(default_factory=list)
     free_since: float = 0.0
     blocked_until: float = 0.0
     wait_for_idle_after: float | None = None
@@ -117,6 +121,12 @@ class _Attempt:
     goal: ClientGoalHandle | None = None
     given_up: bool = False
     idle_seen: float | None = None  # when its worker first said idle with the goal accepted
+    queued: bool = False  # sent while its worker ran another job: it waits that one out
+
+    @property
+    def allowance(self) -> float:
+        """Seconds it may take from dispatch to result (a queued one waits a job first)."""
+        return self.job.timeout * (2.0 if self.queued else 1.0)
 
 
 @dataclass
@@ -230,16 +240,17 @@ class Dispatcher:
                     and (scenario is None or w.scenario == scenario)]
 
     def wait_for_workers(self, scenarios: Iterable[str], timeout: float,
-                         stop: threading.Event | None = None) -> list[str]:
-        """Wait until every scenario has a live worker.
+                         stop: threading.Event | None = None, *, count: int = 1) -> list[str]:
+        """Wait until every scenario has ``count`` live workers whose action is ready.
 
         Returns:
-            The scenarios still without a worker (empty on success).
+            The scenarios with fewer (empty on success).
         """
         wanted = list(scenarios)
         deadline = time.monotonic() + timeout
         while True:
-            missing = [s for s in wanted if not self.live_workers(s)]
+            missing = [s for s in wanted if sum(
+                w.client.server_is_ready() for w in self.live_workers(s)) < count]
             if not missing or time.monotonic() >= deadline or (stop is not None
                                                                 and stop.is_set()):
                 return missing
@@ -339,11 +350,11 @@ class Dispatcher:
 
     def _check_timeouts(self, now: float) -> None:
         for attempt in list(self._running):
-            if now - attempt.started > attempt.job.timeout:
+            if now - attempt.started > attempt.allowance:
                 if attempt.goal is not None:
                     attempt.goal.cancel_goal_async()
                 attempt.worker.wait_for_idle_after = now
-                self._give_up(attempt, f"no result within {attempt.job.timeout:g} s on "
+                self._give_up(attempt, f"no result within {attempt.allowance:g} s on "
                                        f"{attempt.worker.node_name}", status=Status.TIMEOUT)
             elif attempt.goal is None and now - attempt.started > GOAL_RESPONSE_TIMEOUT:
                 # the request or its answer was lost (a service just discovered, a flood):
@@ -361,9 +372,7 @@ class Dispatcher:
     def _give_up(self, attempt: _Attempt, reason: str, status: Status = Status.ERROR) -> None:
         """Count a failed attempt: free its worker, retry the job or end it."""
         self._finish(attempt)
-        if attempt.worker.job == attempt.job.key:
-            attempt.worker.job = None
-            attempt.worker.free_since = time.monotonic()
+        self._release(attempt)
         key = attempt.job.key
         if key in self._results:
             return
@@ -385,9 +394,21 @@ class Dispatcher:
 
     def _free_workers(self, scenario: str, now: float) -> list[Worker]:
         return [w for w in self.workers.values()
-                if w.scenario == scenario and w.job is None and self._alive(w, now)
-                and w.state == WorkerStatus.STATE_IDLE and w.blocked_until <= now
-                and w.wait_for_idle_after is None and w.client.server_is_ready()]
+                if w.scenario == scenario and not w.jobs and self._available(w, now)
+                and w.state == WorkerStatus.STATE_IDLE]
+
+    def _available(self, worker: Worker, now: float) -> bool:
+        return (self._alive(worker, now) and worker.blocked_until <= now
+                and worker.wait_for_idle_after is None and worker.client.server_is_ready())
+
+    def _queue_workers(self, scenario: str, now: float) -> list[Worker]:
+        """Busy workers of a scenario that can take a job in advance, soonest done first:
+        one running job of ours, accepted (so the worker is not about to go)."""
+        running = {a.worker.action_name: a for a in self._running if a.goal is not None}
+        ready = [w for w in self.workers.values()
+                 if w.scenario == scenario and len(w.jobs) == 1 and self._available(w, now)
+                 and w.action_name in running]
+        return sorted(ready, key=lambda w: running[w.action_name].started)
 
     def _dispatch(self, now: float) -> None:
         waiting: deque[JobKey] = deque()
@@ -402,13 +423,24 @@ class Dispatcher:
             worker = min(free, key=lambda w: (w.free_since, w.action_name))
             self._send(self._jobs[key], worker, now)
         self._pending = waiting
+        # every worker of a scenario busy, and jobs enough for all of them: queue one each
+        for scenario in dict.fromkeys(key[1] for key in self._pending):
+            keys = [key for key in self._pending if key[1] == scenario]
+            workers = [w for w in self.workers.values()
+                       if w.scenario == scenario and self._alive(w, now)]
+            if len(keys) < len(workers):
+                continue
+            for worker, key in zip(self._queue_workers(scenario, now), keys, strict=False):
+                self._pending.remove(key)
+                self._send(self._jobs[key], worker, now, queued=True)
 
-    def _send(self, state: _JobState, worker: Worker, now: float) -> None:
+    def _send(self, state: _JobState, worker: Worker, now: float, *, queued: bool = False
+              ) -> None:
         job = state.job
-        attempt = _Attempt(job=job, worker=worker, started=now)
+        attempt = _Attempt(job=job, worker=worker, started=now, queued=queued)
         state.attempts.append(attempt)
         self._running.add(attempt)
-        worker.job = job.key
+        worker.jobs.append(job.key)
         self.stats.dispatched += 1
         goal = Evaluate.Goal(design=design_to_msg(job.design), scenario=job.scenario,
                              telemetry=job.telemetry)
@@ -421,7 +453,7 @@ class Dispatcher:
             if not attempt.given_up:
                 attempt.worker.blocked_until = time.monotonic() + REJECT_BACKOFF
                 self._finish(attempt)
-                attempt.worker.job = None
+                self._release(attempt)
                 # a rejection is not the design's fault: retry without counting it
                 key = attempt.job.key
                 if key not in self._results:
@@ -454,9 +486,10 @@ class Dispatcher:
 
     def _release(self, attempt: _Attempt) -> None:
         worker = attempt.worker
-        if worker.job == attempt.job.key:
-            worker.job = None
-            worker.free_since = time.monotonic()
+        if attempt.job.key in worker.jobs:
+            worker.jobs.remove(attempt.job.key)
+            if not worker.jobs:
+                worker.free_since = time.monotonic()
 
     def _count(self, key: JobKey, result: WorkerResult) -> None:
         self._results[key] = result

@@ -1,10 +1,12 @@
 """The Evaluate action server of a sim node, and its heartbeat.
 
-One goal runs at a time: a goal that arrives while another runs is rejected, and the
-client sends it to another worker (or later). A goal is checked before it runs; a goal for
-another scenario, a malformed design, an unknown parameter or a NaN value ends with a
-result of status ``error`` and a message, and the server keeps serving. Cancelling a goal
-stops its simulation at the next sample.
+One goal runs at a time, and one more may wait its turn (accepted, it starts the moment
+the running one ends: the optimizer sends the next job in advance); a goal beyond those
+two is rejected, and the client sends it to another worker (or later). A goal is checked
+before it runs; a goal for another scenario, a malformed design, an unknown parameter or
+a NaN value ends with a result of status ``error`` and a message, and the server keeps
+serving. Cancelling a goal stops its simulation at the next sample (a waiting goal does
+not start).
 
 The heartbeat (:class:`rot_interfaces.msg.WorkerStatus` on :data:`~rot_ros.ros.names.
 WORKERS_TOPIC`, latched) is published at start, on every change of state, and every
@@ -25,6 +27,7 @@ from __future__ import annotations
 import threading
 import time
 import traceback
+from collections import deque
 from collections.abc import Callable
 
 from rclpy.action import ActionServer, CancelResponse, GoalResponse
@@ -61,6 +64,8 @@ RESULT_KEPT_S = 60
 holds every goal of a busy worker in memory)."""
 STALL_TIMEOUT_S = 30.0
 """Default seconds without progress after which a running evaluation counts as hung."""
+GOALS_HELD = 2
+"""Goals a worker holds at once: the running one and one waiting its turn."""
 CANCELLED = "cancelled"
 """Message of the result of a cancelled or interrupted evaluation."""
 
@@ -94,6 +99,9 @@ class EvaluationServer:
         self.evaluator = evaluator
         self.action_name = f"{node.get_namespace().rstrip('/')}/evaluate"
         self._lock = threading.Lock()
+        self._held = 0  # goals accepted and not finished
+        self._running = False
+        self._waiting: deque[ServerGoalHandle] = deque()
         self._busy = False
         self._stopping = threading.Event()
         self._idle = threading.Event()
@@ -105,7 +113,8 @@ class EvaluationServer:
         self._status = node.create_publisher(WorkerStatus, names.WORKERS_TOPIC, qos.latched())
         self._server = ActionServer(
             node, Evaluate, "evaluate", execute_callback=self._execute,
-            goal_callback=self._on_goal, cancel_callback=self._on_cancel,
+            goal_callback=self._on_goal, handle_accepted_callback=self._on_accepted,
+            cancel_callback=self._on_cancel,
             callback_group=ReentrantCallbackGroup(), result_timeout=RESULT_KEPT_S,
             goal_service_qos_profile=qos.requests(GOAL_REQUESTS_KEPT))
         self._timer = node.create_timer(heartbeat_period, self._beat,
@@ -145,22 +154,39 @@ class EvaluationServer:
     # -- goals -------------------------------------------------------------------------------
     def _on_goal(self, request: Evaluate.Goal) -> GoalResponse:
         with self._lock:
-            if self._busy or self._stopping.is_set():
+            if self._held >= GOALS_HELD or self._stopping.is_set():
                 return GoalResponse.REJECT
+            if not self._busy:
+                self._progress = time.monotonic()
+            self._held += 1
             self._busy = True
             self._idle.clear()
-            self._progress = time.monotonic()
         return GoalResponse.ACCEPT
+
+    def _on_accepted(self, goal_handle: ServerGoalHandle) -> None:
+        """Run an accepted goal now, or after the running one (without taking an executor
+        thread while it waits)."""
+        with self._lock:
+            if self._running:
+                self._waiting.append(goal_handle)
+                return
+            self._running = True
+        goal_handle.execute()
 
     def _on_cancel(self, goal_handle: ServerGoalHandle) -> CancelResponse:
         return CancelResponse.ACCEPT
 
     def _execute(self, goal_handle: ServerGoalHandle) -> Evaluate.Result:
+        self._progress = time.monotonic()
         self.publish_status()
         design_id = goal_handle.request.design.id
         failed = False
         try:
-            result = self._evaluate(goal_handle)
+            if goal_handle.is_cancel_requested:  # cancelled while it waited its turn
+                result = EvaluationResult(scenario=self.scenario.id, status=Status.ERROR,
+                                          message=CANCELLED)
+            else:
+                result = self._evaluate(goal_handle)
         except Exception as error:  # a bug must not take the worker down; retry elsewhere
             self.node.get_logger().error(
                 f"evaluation of {design_id!r} failed:\n{traceback.format_exc()}")
@@ -177,9 +203,15 @@ class EvaluationServer:
             goal_handle.succeed()
         with self._lock:
             self.evaluations += 1
-            self._busy = False
-            self._idle.set()
+            self._held -= 1
+            self._busy = self._held > 0
+            if not self._busy:
+                self._idle.set()
+            following = self._waiting.popleft() if self._waiting else None
+            self._running = following is not None
         self.publish_status()
+        if following is not None:
+            following.execute()
         return Evaluate.Result(result=result_to_msg(
             result, design_id, self.node.get_fully_qualified_name()))
 

@@ -95,7 +95,7 @@ def test_keeps_serving_after_bad_goals(ros, sim) -> None:
     assert process.returncode is None
 
 
-def test_one_goal_at_a_time_and_cancel(ros, processes, tmp_path) -> None:
+def test_one_goal_runs_one_waits_and_both_cancel(ros, processes, tmp_path) -> None:
     # a drive long enough (a few seconds of wall time) to be cancelled in the middle
     long_drive = yaml.safe_load(Path(load_scenario(SCENARIO).source).read_text())
     long_drive.update(id="LONG", drive={"speed": 0.15, "duration": 300.0})
@@ -105,21 +105,30 @@ def test_one_goal_at_a_time_and_cancel(ros, processes, tmp_path) -> None:
         "scenario": str(path), "worker": 0}))
     client = ActionClient(ros.node, Evaluate, names.evaluate_action("LONG", 0))
     assert client.wait_for_server(timeout_sec=60.0)
-    feedback = []
+    feedback, waiting_feedback = [], []
     first = ros.wait_future(client.send_goal_async(evaluate_goal("LONG", "long"),
                                                    feedback_callback=feedback.append),
                             30.0, "the first goal")
     assert first.accepted
-    second = ros.wait_future(client.send_goal_async(evaluate_goal("LONG", "extra")), 30.0,
-                             "the second goal")
-    assert not second.accepted
+    # the next job, sent in advance, waits its turn; a third one is refused
+    second = ros.wait_future(client.send_goal_async(
+        evaluate_goal("LONG", "next"), feedback_callback=waiting_feedback.append), 30.0,
+        "the second goal")
+    assert second.accepted
+    third = ros.wait_future(client.send_goal_async(evaluate_goal("LONG", "extra")), 30.0,
+                            "the third goal")
+    assert not third.accepted
     ros.wait_for(lambda: feedback, 30.0, "feedback")
     progress = feedback[-1].feedback
     assert 0.0 < progress.progress <= 1.0 and progress.sim_time > 0.0
+    # a waiting goal cancelled never starts; the running one stops at its next sample
+    ros.wait_future(second.cancel_goal_async(), 30.0, "the waiting goal's cancel response")
     ros.wait_future(first.cancel_goal_async(), 30.0, "the cancel response")
-    response = ros.wait_future(first.get_result_async(), 60.0, "the cancelled result")
-    assert response.status == GoalStatus.STATUS_CANCELED
-    assert response.result.result.message == "cancelled"
+    for handle in (first, second):
+        response = ros.wait_future(handle.get_result_async(), 60.0, "a cancelled result")
+        assert response.status == GoalStatus.STATUS_CANCELED
+        assert response.result.result.message == "cancelled"
+    assert not waiting_feedback
     client.destroy()
     processes.stop([long_sim])
 
