@@ -42,6 +42,7 @@ import traceback
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 
+from rclpy.duration import Duration
 from rclpy.node import Node
 from rclpy.task import Future
 from std_msgs.msg import String
@@ -65,6 +66,9 @@ from rot_ros.sim.result import EvaluationResult, Status
 NODE_NAME = "optimizer"
 SUMMARY_FILE = "summary.json"
 CHECKPOINT_FILE = "checkpoint.json"
+PUBLISHED_ACK_S = 2.5
+"""Seconds the optimizer waits at its end for its results and designs to be acknowledged
+(within ``rot optimize``'s stop budget for it)."""
 NOMINAL_TIMEOUT = 600.0
 """Seconds the nominal design may take in a scenario (nothing is known about it yet)."""
 TIMEOUT_PER_NOMINAL = 20.0
@@ -493,12 +497,19 @@ class OptimizerNode(Node):
         self._stop.set()
 
     def close(self) -> None:
-        """Stop the run (the summary is written by the run's thread) and the dispatcher."""
+        """Stop the run (the summary is written by the run's thread) and the dispatcher,
+        and let the subscribers (the recorder) have what was published."""
         self._stop.set()
         self.dispatcher.close()
         if self.replay_dispatcher is not None:
             self.replay_dispatcher.close()
         self._thread.join(timeout=10.0)
+        # a reliable sample whose writer exits before it is acknowledged is lost
+        deadline = time.monotonic() + PUBLISHED_ACK_S
+        for publisher in (self._results, self._replays, self._summaries, self._designs,
+                          self._descriptions):
+            remaining = max(deadline - time.monotonic(), 0.0)
+            publisher.wait_for_all_acked(Duration(seconds=remaining))
 
 
 def _finite(value: object) -> object:

@@ -52,9 +52,10 @@ from rot_ros.ros.spin import watch_parent
 DEFAULT_FILE = "run.mcap"
 TELEMETRY_DEPTH = 1000
 """Samples a volatile topic's subscription queues before it drops the oldest."""
-DRAIN_IDLE = 0.3
-"""At shutdown, stop taking messages once none came for this long [s]..."""
-DRAIN_LIMIT = 2.0
+DRAIN_IDLE = 3.2
+"""At shutdown, stop taking messages once none came for this long [s] (longer than Fast
+DDS's 3 s heartbeat period, within which a sample lost in a burst is sent again)..."""
+DRAIN_LIMIT = 6.0
 """...or after this long [s] in any case."""
 
 

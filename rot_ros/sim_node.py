@@ -15,7 +15,8 @@ Both modes publish telemetry (:mod:`rot_ros.ros.telemetry`): drive mode always,
 evaluate mode for the goals that ask for it (``telemetry`` field of the goal) while
 somebody listens, at ``telemetry_rate_hz`` per simulated second. Parameters (``ros2 param
 describe`` shows them): ``scenario``, ``worker``, ``mode``, ``telemetry_rate_hz``,
-``constraints``, ``heartbeat_period_s``, ``stall_timeout_s``, ``rover``, ``parameter_names``,
+``constraints``, ``heartbeat_period_s``, ``stall_timeout_s``, ``recorded``, ``rover``,
+``parameter_names``,
 ``parameter_values``, ``real_time_factor``, ``cmd_vel_timeout_s``, ``parent_pid``.
 """
 
@@ -36,6 +37,7 @@ from rot_ros.ros.drive import DriveController
 from rot_ros.ros.evaluation_server import STALL_TIMEOUT_S, EvaluationServer
 from rot_ros.ros.names import sim_namespace
 from rot_ros.ros.parameters import (
+    declare_bool,
     declare_float,
     declare_int,
     declare_list,
@@ -65,6 +67,7 @@ class SimNodeSettings:
         heartbeat_period_s: Seconds between two heartbeats.
         stall_timeout_s: Seconds a running evaluation may make no progress before the
             heartbeat is withheld (evaluate mode).
+        recorded: A recorder records the graph: telemetry goals wait for it.
         rover: Concept of the driven design (drive mode).
         design: Parameters of the driven design (drive mode; missing = nominal).
         real_time_factor: Simulated seconds per wall second (drive mode).
@@ -79,6 +82,7 @@ class SimNodeSettings:
     constraints: Constraints | None
     heartbeat_period_s: float
     stall_timeout_s: float
+    recorded: bool
     rover: str
     design: dict[str, float]
     real_time_factor: float
@@ -128,6 +132,9 @@ def declare_settings(node: Node) -> SimNodeSettings:
                                  "'{min_ground_clearance_m: 0.25}'; empty: concept defaults")
     heartbeat = declare_float(node, "heartbeat_period_s", 1.0,
                               "seconds between two heartbeats on /rot/workers", positive=True)
+    recorded = declare_bool(node, "recorded", False,
+                            "a recorder records this graph: a telemetry goal waits for it "
+                            "(up to 10 s) even before this node has discovered it")
     stall = declare_float(node, "stall_timeout_s", STALL_TIMEOUT_S,
                           "seconds a running evaluation may go without progress before the "
                           "heartbeat is withheld (the worker then counts as hung)",
@@ -149,7 +156,7 @@ def declare_settings(node: Node) -> SimNodeSettings:
     return SimNodeSettings(
         scenario=load_scenario(scenario), worker=worker, mode=mode, telemetry_rate_hz=rate,
         constraints=parse_constraints(constraints), heartbeat_period_s=heartbeat,
-        stall_timeout_s=stall, rover=rover,
+        stall_timeout_s=stall, recorded=recorded, rover=rover,
         design=dict(parameters_mapping(names, values)), real_time_factor=real_time,
         cmd_vel_timeout_s=timeout, parent_pid=parent)
 
@@ -192,7 +199,7 @@ class SimNode(Node):
             self.server = EvaluationServer(
                 self, settings.scenario, settings.worker, constraints=settings.constraints,
                 telemetry=telemetry, heartbeat_period=settings.heartbeat_period_s,
-                stall_timeout=settings.stall_timeout_s)
+                stall_timeout=settings.stall_timeout_s, recorded=settings.recorded)
         watch_parent(self, settings.parent_pid, self._finish)
         self.get_logger().info(
             f"{settings.mode} mode, scenario {settings.scenario.id} "

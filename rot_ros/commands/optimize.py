@@ -314,15 +314,16 @@ class GraphSupervisor:
         me = os.getpid()
         constraints = yaml.safe_dump(dict(study.constraints), default_flow_style=True).strip() \
             if study.constraints else ""
+        recording = importlib.util.find_spec(RECORDER_MODULE) is not None
         self.sim_commands = {
             f"sim_{spec.id}_w{worker}": node_command("rot_ros.sim_node", {
                 "scenario": spec.source, "worker": worker, "constraints": constraints,
-                "telemetry_rate_hz": float(args.telemetry_rate), "parent_pid": me})
+                "telemetry_rate_hz": float(args.telemetry_rate), "recorded": recording,
+                "parent_pid": me})
             for spec in study.scenarios for worker in range(args.workers)}
         self.sim_nodes = {f"sim_{spec.id}_w{worker}":
                           f"{sim_namespace(spec.id, worker)}/sim_node"
                           for spec in study.scenarios for worker in range(args.workers)}
-        recording = importlib.util.find_spec(RECORDER_MODULE) is not None
         self.optimizer_command = node_command("rot_ros.optimizer_node", {
             "study": str(path), "out": str(out), "population": study.population,
             "generations": study.generations, "seed": study.seed,
@@ -467,12 +468,15 @@ class GraphSupervisor:
         """Stop every process within :data:`STOP_BUDGET` seconds.
 
         The optimizer goes first, so that it writes its checkpoint and summary with every
-        result counted; then the sim nodes and the recorder, all at once.
+        result counted; then the recorder, which takes what is still on its way while the
+        sim nodes that sent it live (a reliable sample whose writer exits is lost: the
+        telemetry of the last replays); then the sim nodes.
         """
         deadline = time.monotonic() + STOP_BUDGET
-        optimizer = [p for p in self.group.running() if p.name == "optimizer"]
-        self.group.stop(optimizer, interrupt_timeout=0.5 * STOP_BUDGET,
-                        terminate_timeout=0.1 * STOP_BUDGET)
+        for name, share in (("optimizer", 0.35), ("recorder", 0.45)):
+            first = [p for p in self.group.running() if p.name == name]
+            self.group.stop(first, interrupt_timeout=share * STOP_BUDGET,
+                            terminate_timeout=0.05 * STOP_BUDGET)
         remaining = max(deadline - time.monotonic(), 1.0)
         self.group.stop(interrupt_timeout=0.8 * remaining, terminate_timeout=0.2 * remaining)
 

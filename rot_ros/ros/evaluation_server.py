@@ -84,13 +84,15 @@ class EvaluationServer:
         heartbeat_period: Seconds between two heartbeats.
         stall_timeout: Seconds a running evaluation may go without progress before the
             heartbeat is withheld.
+        recorded: A recorder records the graph: a telemetry goal waits for it to listen
+            even when this node has not discovered it yet (a node started just now).
         evaluator: The evaluation function (:func:`rot_ros.sim.evaluate.evaluate`).
     """
 
     def __init__(self, node: Node, scenario: Scenario, worker: int, *,
                  constraints: Constraints | None, telemetry: RoverTelemetry | None,
                  heartbeat_period: float, stall_timeout: float = STALL_TIMEOUT_S,
-                 evaluator: Evaluator = evaluate) -> None:
+                 recorded: bool = False, evaluator: Evaluator = evaluate) -> None:
         self.node = node
         self.scenario = scenario
         self.worker = worker
@@ -108,6 +110,7 @@ class EvaluationServer:
         self._idle.set()
         self.evaluations = 0
         self.stall_timeout = stall_timeout
+        self.recorded = recorded
         self._progress = time.monotonic()  # last sign of life of the running evaluation
         self._stalled = False
         self._status = node.create_publisher(WorkerStatus, names.WORKERS_TOPIC, qos.latched())
@@ -250,7 +253,7 @@ class EvaluationServer:
         except RotError:
             return None  # the evaluation itself reports what is wrong with the design
         telemetry.prepare(model)
-        if not telemetry.wait_for_recorder(RECORDER_WAIT):
+        if not telemetry.wait_for_recorder(RECORDER_WAIT, expected=self.recorded):
             self.node.get_logger().warning(
                 f"the recorder does not listen to every telemetry topic after "
                 f"{RECORDER_WAIT:g} s; the recording of {request.design.id!r} may lack some")

@@ -191,21 +191,23 @@ class RoverTelemetry:
         """Whether a recorder node is on the graph."""
         return (RECORDER_NAME, names.ROOT) in self.node.get_node_names_and_namespaces()
 
-    def wait_for_recorder(self, timeout: float) -> bool:
+    def wait_for_recorder(self, timeout: float, *, expected: bool = False) -> bool:
         """Wait until a recorder on the graph listens to every telemetry topic.
 
-        Returns at once when no recorder is on the graph.
+        Returns at once when no recorder is on the graph, unless one is ``expected`` (a
+        node that has just started may not have discovered it yet).
 
         Args:
             timeout: Longest wait [s].
+            expected: Wait for a recorder that is not discovered yet.
 
         Returns:
             Whether every telemetry publisher has a subscriber (or no recorder is there).
         """
-        if not self.recorder_present():
+        if not expected and not self.recorder_present():
             return True
         deadline = time.monotonic() + timeout
-        while not all(_listened(p) for p in self._publishers()):
+        while not (self.recorder_present() and all(_listened(p) for p in self._publishers())):
             if time.monotonic() >= deadline:
                 return False
             time.sleep(0.02)
