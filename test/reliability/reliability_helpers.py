@@ -9,11 +9,8 @@ import signal
 import subprocess
 import sys
 import threading
-import time
 from collections import Counter
 from pathlib import Path
-
-import pytest
 
 DATA = Path(__file__).resolve().parent / "data"
 _ROT_SCRIPT = Path(sys.executable).with_name("rot")
@@ -65,17 +62,6 @@ def graph_pids(parent_pid: int, *fragments: str) -> list[int]:
     marker = f"parent_pid:={parent_pid}"
     return sorted(pid for pid, line in command_lines().items()
                   if marker in line and all(f in line for f in fragments) and alive(pid))
-
-
-def wait_until(predicate, timeout: float, what: str):
-    """Poll ``predicate`` until truthy; fail after ``timeout`` seconds."""
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
-        value = predicate()
-        if value:
-            return value
-        time.sleep(0.05)
-    pytest.fail(f"timed out after {timeout:g} s waiting for {what}")
 
 
 def kill_all(pids: list[int]) -> None:

@@ -25,9 +25,8 @@ from reliability_helpers import (
     read_json,
     rot,
     start_rot,
-    wait_until,
 )
-from ros_helpers import log_text, write_study
+from ros_helpers import log_text, wait_for, write_study
 
 SCENARIOS = ["C", "D"]
 POPULATION, GENERATIONS = 4, 2
@@ -69,7 +68,7 @@ def _finish(process, timeout: float = RUN_TIMEOUT) -> tuple[int, str]:
 
 def _busy_worker_after_nominal(watch: GraphWatch, out: Path, scenario: str) -> None:
     """Wait until generation 0 is checkpointed and ``scenario``'s worker simulates."""
-    wait_until(lambda: (out / "checkpoint.json").is_file() and watch.state(scenario) == "busy",
+    wait_for(lambda: (out / "checkpoint.json").is_file() and watch.state(scenario) == "busy",
                120.0, f"the worker of {scenario} busy after the nominal")
 
 
@@ -115,14 +114,14 @@ def _interrupt_then_resume(kind: str, study: Path, reference: dict, out: Path,
     nodes: list[int] = []
     try:
         # interrupt inside generation 1, once some of its results are counted
-        wait_until(lambda: (out / "checkpoint.json").is_file()
+        wait_for(lambda: (out / "checkpoint.json").is_file()
                    and sum(watch.counted().values()) >= len(SCENARIOS) + 2, 120.0,
                    "results of generation 1")
         nodes = graph_pids(process.pid)
         assert len(nodes) >= len(SCENARIOS) + 1  # the sim nodes, the optimizer (recorder)
         stopped_at = time.monotonic()
         process.send_signal(signal.SIGINT if kind == "sigint" else signal.SIGKILL)
-        wait_until(lambda: not any(alive(pid) for pid in nodes), STOP_LIMIT,
+        wait_for(lambda: not any(alive(pid) for pid in nodes), STOP_LIMIT,
                    "every node of the graph to exit")
         elapsed = time.monotonic() - stopped_at
         code, stderr = _finish(process, timeout=STOP_LIMIT)

@@ -64,8 +64,8 @@ def _environ(pid: int) -> dict[str, str]:
 def test_force_restarts_a_folder_of_another_study_on_localhost_only(tmp_path,
                                                                     domain_id) -> None:
     pytest.importorskip("rclpy")
-    from reliability_helpers import graph_pids, read_json, start_rot, wait_until
-    from ros_helpers import log_text
+    from reliability_helpers import graph_pids, read_json, start_rot
+    from ros_helpers import log_text, wait_for
 
     from rot_ros.ros.processes import graph_environment
 
@@ -83,7 +83,7 @@ def test_force_restarts_a_folder_of_another_study_on_localhost_only(tmp_path,
     process = start_rot(["optimize", str(study), "--out", str(out), "--domain-id",
                          str(domain_id), "--force", "--quiet"], env)
     try:
-        nodes = wait_until(lambda: graph_pids(process.pid), 60.0, "the nodes of the graph")
+        nodes = wait_for(lambda: graph_pids(process.pid), 60.0, "the nodes of the graph")
         environments = [_environ(pid) for pid in nodes]
         _, stderr = process.communicate(timeout=240.0)
     finally:

@@ -12,8 +12,8 @@ pytest.importorskip("rclpy")
 
 from rclpy.action import ActionClient
 from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
-from reliability_helpers import DATA, wait_until
-from ros_helpers import evaluate_goal, log_text, run_goal
+from reliability_helpers import DATA
+from ros_helpers import evaluate_goal, log_text, run_goal, wait_for
 
 from rot_interfaces.action import Evaluate
 from rot_interfaces.msg import Design
@@ -95,7 +95,7 @@ def test_a_flood_of_goals_is_rejected_not_crashing_and_serving_goes_on(ros, sim_
     try:
         assert client.wait_for_server(timeout_sec=30.0)
         timer = ros.node.create_timer(0.01, flood, callback_group=group)
-        wait_until(lambda: len(futures) == FLOOD, 10.0, "the flood to be sent")
+        wait_for(lambda: len(futures) == FLOOD, 10.0, "the flood to be sent")
         handles = [ros.wait_future(f, 15.0, "a flood goal response") for f in futures]
         accepted = [h for h in handles if h.accepted]
         assert 1 <= len(accepted) <= 2  # one runs, one may wait, the others are refused

@@ -20,6 +20,17 @@ from rclpy.node import Node
 PYTHON = sys.executable
 
 
+def wait_for(predicate: Callable[[], object], timeout: float, what: str) -> object:
+    """Poll ``predicate`` until it is truthy; fail the test after ``timeout`` seconds."""
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        value = predicate()
+        if value:
+            return value
+        time.sleep(0.02)
+    pytest.fail(f"timed out after {timeout:g} s waiting for {what}")
+
+
 class RosHarness:
     """An rclpy node of the test process, spun by a background executor.
 
@@ -40,16 +51,7 @@ class RosHarness:
         with contextlib.suppress(ExternalShutdownException):
             self.executor.spin()
 
-    @staticmethod
-    def wait_for(predicate: Callable[[], object], timeout: float, what: str) -> object:
-        """Poll ``predicate`` until it is truthy; fail the test after ``timeout`` seconds."""
-        deadline = time.monotonic() + timeout
-        while time.monotonic() < deadline:
-            value = predicate()
-            if value:
-                return value
-            time.sleep(0.02)
-        pytest.fail(f"timed out after {timeout:g} s waiting for {what}")
+    wait_for = staticmethod(wait_for)
 
     def wait_future(self, future, timeout: float, what: str):
         """Wait for an rclpy future spun by the background executor; return its result."""

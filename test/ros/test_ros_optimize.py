@@ -7,12 +7,11 @@ import os
 import signal
 import subprocess
 import sys
-import time
 from functools import partial
 from pathlib import Path
 
 import pytest
-from ros_helpers import log_text, write_study
+from ros_helpers import log_text, wait_for, write_study
 
 from rot_interfaces.msg import WorkerStatus
 from rot_ros.optimize import load_study, run_study
@@ -165,9 +164,7 @@ def test_ctrl_c_stops_every_process_and_leaves_a_summary(small_study, tmp_path, 
     rot = subprocess.Popen(command, env=graph_env, stdout=subprocess.PIPE,
                            stderr=subprocess.PIPE, text=True)
     try:
-        deadline = time.monotonic() + 120.0
-        while not (out / "checkpoint.json").is_file() and time.monotonic() < deadline:
-            time.sleep(0.05)
+        wait_for((out / "checkpoint.json").is_file, 120.0, "the first checkpoint")
         rot.send_signal(signal.SIGINT)
         _, stderr = rot.communicate(timeout=60.0)
     finally:

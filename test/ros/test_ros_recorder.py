@@ -14,7 +14,7 @@ from pathlib import Path
 import pytest
 from mcap.reader import make_reader
 from mcap_ros2.decoder import DecoderFactory
-from ros_helpers import log_text, write_study
+from ros_helpers import log_text, wait_for, write_study
 from rosbags.rosbag2 import Reader
 from rosbags.typesys import Stores, get_types_from_msg, get_typestore
 from std_msgs.msg import String
@@ -208,9 +208,7 @@ def test_sigint_mid_run_leaves_an_indexed_readable_mcap(tmp_path, graph_env,
     process = subprocess.Popen(command, env=graph_env, stdout=subprocess.PIPE,
                                stderr=subprocess.PIPE, text=True)
     try:
-        deadline = time.monotonic() + 120.0
-        while not (out / "checkpoint.json").is_file() and time.monotonic() < deadline:
-            time.sleep(0.05)
+        wait_for((out / "checkpoint.json").is_file, 120.0, "the first checkpoint")
         time.sleep(2.0)  # into generation 1
         process.send_signal(signal.SIGINT)
         _, stderr = process.communicate(timeout=60.0)
