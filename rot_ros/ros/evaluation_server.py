@@ -252,7 +252,6 @@ class EvaluationServer:
             model = get_concept(design.concept).build(design.parameters)
         except RotError:
             return None  # the evaluation itself reports what is wrong with the design
-        telemetry.prepare(model)
         if not telemetry.wait_for_recorder(RECORDER_WAIT, expected=self.recorded):
             self.node.get_logger().warning(
                 f"the recorder does not listen to every telemetry topic after "

@@ -149,11 +149,12 @@ class RoverTelemetry:
         self._tf = node.create_publisher(TFMessage, topic("tf"), sampled)
         self._forces = node.create_publisher(MarkerArray, topic("contact_forces"), sampled)
         self._ruts = node.create_publisher(MarkerArray, topic("ruts"), qos.telemetry(10))
-        self._wheel_publishers: dict[str, Publisher] = {}
-        # every wheel a rover can have, now: a recorder then subscribes while the node
-        # starts, not while the first telemetry goal waits for it
-        for wheel in WHEEL_ORDER:
-            self._add_wheel_publisher(wheel)
+        # every wheel a rover can have (their names are WHEEL_ORDER's), now: a recorder
+        # then subscribes while the node starts, not while the first telemetry goal waits
+        self._wheel_publishers: dict[str, Publisher] = {
+            wheel: node.create_publisher(WrenchStamped, topic(f"wheel_forces/{wheel}"),
+                                         qos.telemetry(TELEMETRY_DEPTH))
+            for wheel in WHEEL_ORDER}
         self._frames: FrameTree | None = None
         self._wheels: list[str] = []
         self._widths: list[float] = []
@@ -175,17 +176,6 @@ class RoverTelemetry:
     def watched(self) -> bool:
         """Whether anyone listens to any telemetry topic (else a run can skip telemetry)."""
         return any(_listened(p) for p in self._publishers())
-
-    def _add_wheel_publisher(self, wheel: str) -> None:
-        self._wheel_publishers[wheel] = self.node.create_publisher(
-            WrenchStamped, self._topic(f"wheel_forces/{wheel}"), qos.telemetry(TELEMETRY_DEPTH))
-
-    def prepare(self, model: RoverModel) -> None:
-        """Make sure the wheel force publishers of a rover exist (before
-        :meth:`wait_for_recorder`)."""
-        for wheel in model.wheels:
-            if wheel.name not in self._wheel_publishers:
-                self._add_wheel_publisher(wheel.name)
 
     def recorder_present(self) -> bool:
         """Whether a recorder node is on the graph."""
@@ -237,7 +227,6 @@ class RoverTelemetry:
         self._previous = None
         self._acceleration = np.zeros(3)
         self._tracks = [[] for _ in self._wheels]
-        self.prepare(model)
         stamp = time_msg(origin_time)
         if design is not None:
             self._design.publish(design)
