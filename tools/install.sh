@@ -136,4 +136,7 @@ grep -q 'rot_ros setup.bash' "$VENV/bin/activate" \
 
 "$PY" -c 'import rclpy, pybullet, pymoo, trimesh, mcap_ros2, rot_interfaces.msg, rot_ros' >/dev/null \
   || die "the environment does not import"
+# numba compiles the terramechanics kernels on import into its cache beside them, once per
+# edit: here, rather than in every sim node a study starts at once
+"$PY" -c 'import rot_ros.terramechanics.kernels' || die "the terramechanics kernels do not compile"
 say "ok: $VENV"

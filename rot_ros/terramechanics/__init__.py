@@ -10,6 +10,7 @@
 - :mod:`~rot_ros.terramechanics.soil_grid`: ruts remembered between passes.
 """
 
+from rot_ros.terramechanics.kernels import MIN_SLIP
 from rot_ros.terramechanics.plate import plate_pressure, plate_sinkage
 from rot_ros.terramechanics.soil import (
     DATABASE_PATH,
@@ -28,7 +29,6 @@ from rot_ros.terramechanics.steady import (
 from rot_ros.terramechanics.wheel import (
     DEFAULT_NODES,
     MARS_GRAVITY,
-    MIN_SLIP,
     WheelForces,
     WheelSoilContact,
 )

@@ -8,6 +8,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from rot_ros.errors import ConfigError
+from rot_ros.terramechanics import kernels
 
 
 class SoilGrid:
@@ -51,18 +52,8 @@ class SoilGrid:
         self.shape = (int(shape[0]), int(shape[1]))
         self._depth = np.zeros(self.shape)
         self._flat = self._depth.reshape(-1)
-        ny, nx = self.shape
-        # Precomputed for rut_depth_at_points, per axis (x, y) along the last axis.
-        self._inv_cell = np.array(1.0 / self.cell)
-        self._position_shift = np.array([-x0 / self.cell - 0.5, -y0 / self.cell - 0.5])
-        self._last_centre = np.array([nx - 1.0, ny - 1.0])
-        self._last_low = np.array([max(nx - 2, 0), max(ny - 2, 0)])
-        self._cells_minus_half = np.array([nx - 0.5, ny - 0.5])
-        self._minus_half = np.array(-0.5)
-        self._zero = np.array(0.0)
-        step_x, step_y = int(nx > 1), nx * int(ny > 1)
-        self._corner_offsets = np.array([0, step_x, step_y, step_y + step_x])
-        self._row_stride = np.array([1, nx])
+        # the compiled lookup: 1 / cell and the shifts to cells from the centre of [0, 0]
+        self._lookup = np.array([1.0 / self.cell, -x0 / self.cell - 0.5, -y0 / self.cell - 0.5])
 
     @property
     def rut_depth(self) -> np.ndarray:
@@ -102,27 +93,20 @@ class SoilGrid:
         Returns:
             (n,) depths [m].
         """
-        # Positions in cells from the centre of cell [0, 0], columns (x, y).
-        position = points[:, :2] * self._inv_cell
-        position += self._position_shift
-        clamped = np.minimum(np.maximum(position, self._zero), self._last_centre)
-        low = np.minimum(clamped.astype(np.intp), self._last_low)
-        fraction = clamped - low
-        corner = low @ self._row_stride
-        v00, v01, v10, v11 = self._flat.take(np.add.outer(self._corner_offsets, corner))
-        along_x = fraction[:, 0]
-        lower = v01 - v00
-        lower *= along_x
-        lower += v00
-        upper = v11 - v10
-        upper *= along_x
-        upper += v10
-        upper -= lower
-        upper *= fraction[:, 1]
-        upper += lower
-        inside = (position >= self._minus_half) & (position < self._cells_minus_half)
-        upper *= inside[:, 0] & inside[:, 1]
-        return upper
+        depths = np.empty(len(points))
+        kernels.rut_depths_into(self._depth, self._lookup, np.asarray(points, dtype=float),
+                                depths)
+        return depths
+
+    @property
+    def lookup(self) -> tuple[np.ndarray, np.ndarray]:
+        """The depth cells and their lookup constants, as the compiled kernels read them.
+
+        Returns:
+            The (ny, nx) depths (the grid's own array: read, do not write) and the
+            ``kernels.GRID_ROWS`` constants.
+        """
+        return self._depth, self._lookup
 
     def imprint(
         self,

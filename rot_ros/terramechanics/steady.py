@@ -15,8 +15,9 @@ import numpy as np
 from scipy.optimize import brentq
 
 from rot_ros.errors import ConfigError, PhysicsError
+from rot_ros.terramechanics.kernels import MIN_SLIP
 from rot_ros.terramechanics.soil import Soil
-from rot_ros.terramechanics.wheel import MARS_GRAVITY, MIN_SLIP, WheelSoilContact
+from rot_ros.terramechanics.wheel import MARS_GRAVITY, WheelSoilContact
 
 SINKAGE_TOLERANCE_M = 1e-10
 """Absolute tolerance of the sinkage root [m]."""

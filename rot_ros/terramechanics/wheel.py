@@ -35,10 +35,8 @@ cos(theta_1) = 1 - h / r and h is the sinkage of the wheel's lowest point.
 Each of the two regions [theta_2, theta_m] and [theta_m, theta_e] is integrated with
 the same symmetric Gauss-Legendre rule mapped per wheel, so the kink of sigma at
 theta_m never falls inside a panel and the rear stresses are the front ones reversed.
-There is no Python loop over wheels or nodes: a few per-wheel values are spread over
-all nodes (angles, weights and offsets) by one matrix product, the integrands are
-arrays of shape (2 nodes, n_wheels) in preallocated buffers, and the integrals of all
-wheels come out of one batched matrix product.
+The integrals are compiled (:func:`~rot_ros.terramechanics.kernels.wheel_forces`): the
+simulator evaluates them for every wheel at every physics step.
 """
 
 from __future__ import annotations
@@ -50,6 +48,8 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from rot_ros.errors import ConfigError
+from rot_ros.terramechanics import kernels
+from rot_ros.terramechanics.kernels import FORCE_ROWS, SOIL_ROWS
 from rot_ros.terramechanics.soil import Soil
 
 MARS_GRAVITY = 3.721
@@ -59,129 +59,6 @@ DEFAULT_NODES = 8
 """Gauss-Legendre nodes per region: integrals within 0.1 % of adaptive quadrature on
 virgin soil, 0.5 % in a rut (where the reload line meets the virgin curve in a panel)."""
 
-MIN_SLIP = -0.99
-"""Skid slips below this are clipped: a locked wheel (s = -1) has nu = v / (r omega) = inf."""
-
-
-# Rows of per-wheel values, written on each call. One matrix product turns them into
-# the per-node blocks below.
-_END_ROWS = (
-    "t_e", "t_m", "t_2", "one", "r_minus_h", "nu", "nu_sin_t_e", "lateral_rate",
-    "reload_offset",
-)  # fmt: skip
-_T_E, _T_M, _T_2, _ONE, _R_MINUS_H, _NU, _NU_SIN_T_E, _LATERAL_RATE, _RELOAD_OFFSET = range(
-    len(_END_ROWS)
-)
-# Per-node blocks of the work buffer, each of shape (2 nodes, n_wheels): front nodes
-# first, then rear nodes. The first two are computed (cos and sin times the weight), the
-# rest come from the matrix product.
-_MAPPED_BLOCKS = (
-    "weight", "weight_again", "theta", "theta_minus_quarter", "gap", "shear_base",
-    "r_minus_h", "nu", "lateral_rate", "reload_offset",
-)  # fmt: skip
-_BLOCKS = ("cos_weight", "sin_weight", *_MAPPED_BLOCKS)
-_B_WEIGHT = _BLOCKS.index("weight")
-_B_THETA = _BLOCKS.index("theta")
-_B_GAP = _BLOCKS.index("gap")
-_B_SHEAR_BASE = _BLOCKS.index("shear_base")
-_B_R_MINUS_H = _BLOCKS.index("r_minus_h")
-_B_NU = _BLOCKS.index("nu")
-_B_LATERAL_RATE = _BLOCKS.index("lateral_rate")
-_B_RELOAD_OFFSET = _BLOCKS.index("reload_offset")
-
-# numpy constants: arithmetic with a 0-d array is cheaper than with a Python float.
-_ZERO = np.array(0.0)
-_ONE_0D = np.array(1.0)
-_MINUS_ONE = np.array(-1.0)
-_NO_RELOAD_LINE = np.array(-1e300)
-
-
-@dataclass(frozen=True, slots=True)
-class _Buffers:
-    """Work arrays of one contact, and the views of them each call reads or writes."""
-
-    ends: np.ndarray  # (len(_END_ROWS), n_wheels)
-    t_e: np.ndarray
-    t_m: np.ndarray
-    t_2: np.ndarray
-    r_minus_h: np.ndarray
-    nu: np.ndarray
-    nu_sin_t_e: np.ndarray
-    lateral_rate: np.ndarray
-    reload_offset: np.ndarray
-    mapped: np.ndarray  # the blocks the node map fills, as one (rows, n_wheels) array
-    weighted_trig: np.ndarray  # blocks cos w, sin w
-    weights_twice: np.ndarray
-    angles: np.ndarray  # blocks theta, theta - pi / 2
-    gap_nodes: np.ndarray
-    shear_base_nodes: np.ndarray
-    r_minus_h_nodes: np.ndarray
-    nu_nodes: np.ndarray
-    lateral_rate_nodes: np.ndarray
-    reload_offset_front: np.ndarray
-    trig: np.ndarray  # cos(theta), sin(theta)
-    cos: np.ndarray
-    sin: np.ndarray
-    depth: np.ndarray
-    depth_front: np.ndarray
-    sigma: np.ndarray
-    sigma_front: np.ndarray
-    sigma_rear: np.ndarray
-    sigma_front_reversed: np.ndarray
-    tau: np.ndarray
-    lateral: np.ndarray
-    integrands_by_wheel: np.ndarray  # (n_wheels, 3, 2 nodes)
-    node_rows_by_wheel: np.ndarray  # (n_wheels, 2 nodes, 3): cos w, sin w, w
-    scale: np.ndarray  # (n_wheels, 4)
-    lateral_sign: np.ndarray
-
-    @classmethod
-    def allocate(cls, n_wheels: int, nodes: int, scale: np.ndarray) -> _Buffers:
-        # Zero-filled, so that no garbage (NaN, denormals) ever enters the arithmetic.
-        ends = np.zeros((len(_END_ROWS), n_wheels))
-        ends[_ONE] = 1.0
-        blocks = np.zeros((len(_BLOCKS), 2 * nodes, n_wheels))
-        first_mapped = _BLOCKS.index(_MAPPED_BLOCKS[0])
-        trig = np.zeros((2, 2 * nodes, n_wheels))
-        depth = np.zeros((2 * nodes, n_wheels))
-        integrands = np.zeros((3, 2 * nodes, n_wheels))  # sigma, tau, lateral
-        sigma = integrands[0]
-        return cls(
-            ends=ends,
-            t_e=ends[_T_E],
-            t_m=ends[_T_M],
-            t_2=ends[_T_2],
-            r_minus_h=ends[_R_MINUS_H],
-            nu=ends[_NU],
-            nu_sin_t_e=ends[_NU_SIN_T_E],
-            lateral_rate=ends[_LATERAL_RATE],
-            reload_offset=ends[_RELOAD_OFFSET],
-            mapped=blocks[first_mapped:].reshape(-1, n_wheels),
-            weighted_trig=blocks[:2],
-            weights_twice=blocks[_B_WEIGHT : _B_WEIGHT + 2],
-            angles=blocks[_B_THETA : _B_THETA + 2],
-            gap_nodes=blocks[_B_GAP],
-            shear_base_nodes=blocks[_B_SHEAR_BASE],
-            r_minus_h_nodes=blocks[_B_R_MINUS_H],
-            nu_nodes=blocks[_B_NU],
-            lateral_rate_nodes=blocks[_B_LATERAL_RATE],
-            reload_offset_front=blocks[_B_RELOAD_OFFSET, :nodes],
-            trig=trig,
-            cos=trig[0],
-            sin=trig[1],
-            depth=depth,
-            depth_front=depth[:nodes],
-            sigma=sigma,
-            sigma_front=sigma[:nodes],
-            sigma_rear=sigma[nodes:],
-            sigma_front_reversed=sigma[nodes - 1 :: -1],
-            tau=integrands[1],
-            lateral=integrands[2],
-            integrands_by_wheel=integrands.transpose(2, 0, 1),
-            node_rows_by_wheel=blocks[:3].transpose(2, 1, 0),
-            scale=scale,
-            lateral_sign=scale[:, 3],
-        )
 
 
 @dataclass(slots=True)
@@ -219,46 +96,43 @@ def _positive_array(value: ArrayLike, what: str) -> np.ndarray:
     return array
 
 
+def soil_constants(soil: Soil, gravity: float) -> np.ndarray:
+    """The soil's constants as the compiled kernels take them (``kernels.SOIL_ROWS``).
+
+    Args:
+        soil: The soil.
+        gravity: Gravitational acceleration for the bulldozing weight [m/s^2].
+    """
+    tan_phi = math.tan(soil.phi)
+    # Ishigami's bulldozing force per unit length: R_b = d (D1 c + D1 D2 gamma d / 2).
+    x_c = math.radians(45.0) - 0.5 * soil.phi
+    cot_x_c = 1.0 / math.tan(x_c)
+    d1 = cot_x_c + math.tan(x_c + soil.phi)
+    d2 = cot_x_c + cot_x_c**2 * tan_phi
+    values = {
+        "c1": soil.c1,
+        "c2": soil.c2,
+        "peak_can_pass_entry": float(soil.c1 + soil.c2 > 1.0),  # (c1 + c2 s) clipped to 1
+        "rear_angle_ratio": soil.rear_angle_ratio,
+        "lateral_K": soil.lateral_K,
+        "lateral_K_per_rad": soil.lateral_K_per_rad,
+        "n": soil.n,
+        "reload_stiffness": soil.reload_stiffness_Pa_m,
+        "tan_phi": tan_phi,
+        "cohesion": soil.c,
+        "shear_K": soil.K,
+        "bulldoze_linear": d1 * soil.c,
+        "bulldoze_quadratic": 0.5 * d1 * d2 * soil.density_kg_m3 * gravity,
+    }
+    return np.array([values[name] for name in SOIL_ROWS])
+
+
 def _symmetric_gauss_legendre(nodes: int) -> tuple[np.ndarray, np.ndarray]:
     """Gauss-Legendre nodes and weights on [0, 1], exactly symmetric about 1/2."""
     x, w = np.polynomial.legendre.leggauss(nodes)
     x = 0.5 * (x - x[::-1])
     w = 0.5 * (w + w[::-1])
     return 0.5 * (1.0 + x), 0.5 * w
-
-
-def _node_map(nodes: int) -> np.ndarray:
-    """Matrix that turns the ``_END_ROWS`` of all wheels into the ``_MAPPED_BLOCKS``.
-
-    Front nodes: theta = t_m + u (t_e - t_m); rear nodes: theta = t_2 + u (t_m - t_2),
-    with Gauss-Legendre nodes u and weights w on [0, 1].
-
-    Returns:
-        Array of shape (len(_MAPPED_BLOCKS) * 2 * nodes, len(_END_ROWS)).
-    """
-    u, w = _symmetric_gauss_legendre(nodes)
-    ones, zeros = np.ones(nodes), np.zeros(nodes)
-    # Block -> {end row: (coefficients on the front nodes, on the rear nodes)}.
-    weight = {"t_e": (w, zeros), "t_m": (-w, w), "t_2": (zeros, -w)}
-    theta = {"t_e": (u, zeros), "t_m": (1.0 - u, u), "t_2": (zeros, 1.0 - u)}
-    gap = {"t_e": (1.0 - u, ones), "t_m": (u - 1.0, -u), "t_2": (zeros, u - 1.0)}
-    quarter_turn = {"one": (-0.5 * math.pi * ones, -0.5 * math.pi * ones)}
-    contents = {
-        "weight": weight,
-        "weight_again": weight,
-        "theta": theta,
-        "theta_minus_quarter": theta | quarter_turn,  # its cosine is sin(theta)
-        "gap": gap,  # t_e - theta
-        "shear_base": gap | {"nu_sin_t_e": (-ones, -ones)},
-        **{name: {name: (ones, ones)} for name in _MAPPED_BLOCKS[-4:]},
-    }
-    node_map = np.zeros((len(_MAPPED_BLOCKS), 2 * nodes, len(_END_ROWS)))
-    for block_index, block in enumerate(_MAPPED_BLOCKS):
-        for row_name, (front, rear) in contents[block].items():
-            row = _END_ROWS.index(row_name)
-            node_map[block_index, :nodes, row] = front
-            node_map[block_index, nodes:, row] = rear
-    return node_map.reshape(-1, len(_END_ROWS))
 
 
 class WheelSoilContact:
@@ -302,45 +176,12 @@ class WheelSoilContact:
         self.width = width_array.copy()
         self.nodes = nodes
         self.gravity = float(gravity)
-        self.n_wheels = n_wheels = self.radius.size
-        r, b = self.radius, self.width
-
-        self._node_map = _node_map(nodes)
-
-        # Soil constants; per-wheel ones spread over the nodes, because same-shape
-        # arithmetic is much cheaper than broadcasting.
-        self._k = soil.pressure_modulus(b)
-        self._inv_r = 1.0 / r
-        tan_phi = math.tan(soil.phi)
-        self._tan_phi = np.array(tan_phi)
-        self._cohesion = np.array(soil.c)
-        self._c1, self._c2 = np.array(soil.c1), np.array(soil.c2)
-        self._peak_can_pass_entry = soil.c1 + soil.c2 > 1.0  # (c1 + c2 s) clipped to 1
-        self._min_slip = np.array(MIN_SLIP)
-        self._exponent = np.array(soil.n)
-        self._reload_stiffness = np.array(soil.reload_stiffness_Pa_m)
-        self._negative_r_over_k_y = -r / soil.lateral_K
-        self._r_nodes = np.tile(r, (2 * nodes, 1))
-        self._k_front = np.tile(self._k, (nodes, 1))
-        self._shear_nodes = np.tile(r / soil.K, (2 * nodes, 1))
-        self._rb_nodes = np.tile(r * b, (2 * nodes, 1))
-        # Ishigami's bulldozing force per unit length: R_b = d (D1 c + D1 D2 gamma d / 2).
-        x_c = math.radians(45.0) - 0.5 * soil.phi
-        cot_x_c = 1.0 / math.tan(x_c)
-        d1 = cot_x_c + math.tan(x_c + soil.phi)
-        d2 = cot_x_c + cot_x_c**2 * tan_phi
-        self._bulldoze_linear = np.array(d1 * soil.c)
-        self._bulldoze_quadratic = np.array(0.5 * d1 * d2 * soil.density_kg_m3 * self.gravity)
-        # Per wheel (integrand, weighted row) sums -> W / (r b), DP / (r b), T / (r^2 b), F_y.
-        combine = np.zeros((3, 3, 4))
-        combine[0, 0, 0] = combine[1, 1, 0] = 1.0  # sigma cos + tau sin
-        combine[1, 0, 1], combine[0, 1, 1] = 1.0, -1.0  # tau cos - sigma sin
-        combine[1, 2, 2] = 1.0  # tau
-        combine[2, 2, 3] = 1.0  # lateral integrand
-        self._combine = combine.reshape(9, 4)
-        # Column 3 receives sign(slip angle) on each call.
-        scale = np.column_stack((r * b, r * b, r * r * b, np.ones(n_wheels)))
-        self._buffers = _Buffers.allocate(n_wheels, nodes, scale)
+        self.n_wheels = self.radius.size
+        self.modulus = soil.pressure_modulus(self.width)
+        # what the compiled kernels take: the soil's constants, the quadrature's nodes
+        # and weights on [0, 1]
+        self.soil_constants = soil_constants(soil, self.gravity)
+        self.quadrature = _symmetric_gauss_legendre(nodes)
 
     def forces(
         self,
@@ -368,95 +209,13 @@ class WheelSoilContact:
         Returns:
             The forces, each of shape (n_wheels,).
         """
-        soil, buffers = self.soil, self._buffers
-        h = np.minimum(np.maximum(np.asarray(sinkage, dtype=float), _ZERO), self.radius)
-        s = np.maximum(np.asarray(slip, dtype=float), self._min_slip)
-        beta = np.asarray(slip_angle, dtype=float)
-
-        # Per wheel: the contact angles t_e (entry), t_m (stress peak), t_2 (exit), the
-        # velocity ratio nu = v / (r omega) and the lateral displacement rate.
-        r_minus_h = np.subtract(self.radius, h, out=buffers.r_minus_h)
-        if rut_depth is None:
-            cos_entry = r_minus_h * self._inv_r
-        else:
-            floor = np.maximum(np.asarray(rut_depth, dtype=float), _ZERO)
-            offset = np.multiply(floor, self._reload_stiffness, out=buffers.reload_offset)
-            # No rut, no reload line (a finite stand-in for -inf keeps the product finite).
-            np.copyto(offset, _NO_RELOAD_LINE, where=floor <= 0.0)
-            # cos t_e = 1 - (h - z_f) / r, and 1 (no contact) while h <= z_f.
-            cos_entry = np.minimum((r_minus_h + floor) * self._inv_r, _ONE_0D)
-        entry = np.arccos(cos_entry, out=buffers.t_e)
-        peak_fraction = np.maximum(s * self._c2 + self._c1, _ZERO)
-        if self._peak_can_pass_entry:
-            peak_fraction = np.minimum(peak_fraction, _ONE_0D)
-        np.multiply(peak_fraction, entry, out=buffers.t_m)
-        if soil.rear_angle_ratio > 0.0:
-            np.arccos(_ONE_0D - soil.rear_angle_ratio * (_ONE_0D - cos_entry), out=buffers.t_2)
-            np.negative(buffers.t_2, out=buffers.t_2)
-        nu = np.subtract(_ONE_0D, s / (_ONE_0D + np.minimum(s, _ZERO)), out=buffers.nu)
-        np.multiply(nu, np.sin(entry), out=buffers.nu_sin_t_e)
-        if soil.lateral_K_per_rad == 0.0:
-            rate_scale = self._negative_r_over_k_y
-        else:
-            rate_scale = -self.radius / (soil.lateral_K + soil.lateral_K_per_rad * np.abs(beta))
-        np.multiply(nu * np.abs(np.tan(beta)), rate_scale, out=buffers.lateral_rate)
-
-        # Per node: weights, angles and the per-wheel values spread over the nodes.
-        np.matmul(self._node_map, buffers.ends, out=buffers.mapped)
-        np.cos(buffers.angles, out=buffers.trig)
-        np.multiply(buffers.trig, buffers.weights_twice, out=buffers.weighted_trig)
-        cos, sin = buffers.cos, buffers.sin
-
-        # Normal stress: front half from the depth of each node, rear half mirrored.
-        depth = np.multiply(cos, self._r_nodes, out=buffers.depth)
-        depth -= buffers.r_minus_h_nodes
-        front = np.maximum(buffers.depth_front, _ZERO, out=buffers.sigma_front)
-        if soil.n != 1.0:
-            np.power(front, self._exponent, out=front)
-        front *= self._k_front
-        if rut_depth is not None:
-            reload = buffers.depth_front * self._reload_stiffness
-            reload -= buffers.reload_offset_front
-            np.minimum(front, reload, out=front)
-        np.copyto(buffers.sigma_rear, buffers.sigma_front_reversed)
-        strength = buffers.sigma * self._tan_phi
-        strength += self._cohesion
-
-        # Longitudinal shear: j / K = (r / K) [(t_e - theta) - nu (sin t_e - sin theta)].
-        shear = buffers.nu_nodes * sin
-        shear += buffers.shear_base_nodes
-        shear *= self._shear_nodes
-        mobilised = np.copysign(shear, _MINUS_ONE)
-        np.expm1(mobilised, out=mobilised)
-        np.copysign(mobilised, shear, out=mobilised)
-        np.multiply(strength, mobilised, out=buffers.tau)
-
-        # Lateral: -(1 - exp(-|j_y| / k_y)) (r b (c + sigma tan phi) + R_b (r - d cos)).
-        lateral = buffers.lateral_rate_nodes * buffers.gap_nodes
-        np.expm1(lateral, out=lateral)
-        lever = depth * cos
-        np.subtract(self._r_nodes, lever, out=lever)
-        bulldozing = depth * self._bulldoze_quadratic
-        bulldozing += self._bulldoze_linear
-        bulldozing *= depth
-        bulldozing *= lever
-        strength *= self._rb_nodes
-        bulldozing += strength
-        np.multiply(bulldozing, lateral, out=buffers.lateral)
-
-        # One batched product: per wheel, each integrand against cos w, sin w and w.
-        sums = np.matmul(buffers.integrands_by_wheel, buffers.node_rows_by_wheel)
-        np.sign(beta, out=buffers.lateral_sign)  # the lateral integrand is -|...|
-        result = sums.reshape(self.n_wheels, 9) @ self._combine
-        result *= buffers.scale
-        return WheelForces(
-            normal_force=np.maximum(result[:, 0], _ZERO),
-            drawbar_pull=result[:, 1],
-            lateral_force=result[:, 3],
-            resisting_torque=result[:, 2],
-            entry_angle=entry.copy(),
-            exit_angle=buffers.t_2.copy(),
-        )
+        rut = 0.0 if rut_depth is None else rut_depth
+        inputs = [np.array(np.broadcast_to(np.asarray(value, dtype=float), (self.n_wheels,)))
+                  for value in (sinkage, slip, slip_angle, rut)]
+        out = np.empty((len(FORCE_ROWS), self.n_wheels))
+        kernels.wheel_forces_into(*inputs, self.radius, self.width, self.modulus,
+                                  self.soil_constants, *self.quadrature, out)
+        return WheelForces(*out)
 
     def plastic_depth(self, sinkage: ArrayLike, rut_depth: ArrayLike | None = None) -> np.ndarray:
         """Rut depth each wheel leaves behind: its sinkage minus the elastic rebound.
@@ -475,7 +234,7 @@ class WheelSoilContact:
         """
         stiffness = self.soil.reload_stiffness_Pa_m
         h = np.minimum(np.maximum(np.asarray(sinkage, dtype=float), 0.0), self.radius)
-        peak = self._k * h**self.soil.n
+        peak = self.modulus * h**self.soil.n
         if rut_depth is None:
             floor = np.zeros(self.n_wheels)
         else:

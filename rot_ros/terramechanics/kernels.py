@@ -1,0 +1,355 @@
+"""Compiled kernels of the wheel-soil contact: the arithmetic of every simulation step.
+
+A soft-soil step evaluates a few dozen numbers per wheel; as numpy calls on arrays of six
+wheels its cost was the calls' own overhead, several times that of the physics engine's
+step. numba compiles these loops once (at import, or from its cache beside this module,
+which the installer fills), and a step then costs a few microseconds.
+
+Everything compiled lives in this module: numba's cache notices edits to the file of a
+function it compiled, not to the files of the functions that one calls.
+
+The layouts of the packed arrays are the ``*_ROWS`` and index constants below; the Python
+callers (:class:`~rot_ros.terramechanics.wheel.WheelSoilContact`,
+:class:`~rot_ros.terramechanics.soil_grid.SoilGrid`,
+:class:`~rot_ros.sim.soft_soil.SoftSoilContact`) build them with these names.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba
+
+MIN_SLIP = -0.99
+"""Skid slips below this are clipped: a locked wheel (s = -1) has nu = v / (r omega) = inf."""
+
+# Soil constants, in this order, in a float64 array (see wheel.soil_constants).
+SOIL_ROWS = (
+    "c1", "c2", "peak_can_pass_entry", "rear_angle_ratio", "lateral_K", "lateral_K_per_rad",
+    "n", "reload_stiffness", "tan_phi", "cohesion", "shear_K", "bulldoze_linear",
+    "bulldoze_quadratic",
+)  # fmt: skip
+(_C1, _C2, _PEAK_CAN_PASS_ENTRY, _REAR_ANGLE_RATIO, _LATERAL_K, _LATERAL_K_PER_RAD, _N,
+ _RELOAD_STIFFNESS, _TAN_PHI, _COHESION, _SHEAR_K, _BULLDOZE_LINEAR,
+ _BULLDOZE_QUADRATIC) = range(len(SOIL_ROWS))  # fmt: skip
+
+# Rows of the (len(FORCE_ROWS), n) output of wheel_forces_into.
+FORCE_ROWS = (
+    "normal_force", "drawbar_pull", "lateral_force", "resisting_torque", "entry_angle",
+    "exit_angle",
+)  # fmt: skip
+
+# Per-wheel constants of the contact step, rows of a (len(WHEEL_ROWS), n) array.
+WHEEL_ROWS = (
+    "radius", "width", "pressure_modulus", "step_per_mass", "damping", "reload_patch_step",
+)  # fmt: skip
+_RADIUS, _WIDTH, _MODULUS, _STEP_PER_MASS, _DAMPING, _RELOAD_PATCH_STEP = range(len(WHEEL_ROWS))
+
+# Constants of the contact step (see rot_ros.sim.soft_soil for their meaning).
+STEP_ROWS = (
+    "relaxation_rate", "virgin_stiffness_step", "damping_onset_rate", "slip_speed_floor",
+    "rolling_speed_hysteresis", "max_slip", "min_depth",
+)  # fmt: skip
+(_RELAXATION_RATE, _VIRGIN_STIFFNESS_STEP, _DAMPING_ONSET_RATE, _SLIP_SPEED_FLOOR,
+ _HYSTERESIS, _MAX_SLIP, _MIN_DEPTH) = range(len(STEP_ROWS))  # fmt: skip
+
+# State of each wheel the contact step reads and writes, rows of a (len(STATE_ROWS), n)
+# array: the first four carry over between steps, the others are this step's outputs.
+STATE_ROWS = (
+    "direction", "slip", "slip_angle", "engagement", "vertical_speed", "normal_force",
+    "sinkage", "drawbar_pull", "lateral_force", "resisting_torque", "rut", "in_soil",
+)  # fmt: skip
+(_DIRECTION, _SLIP, _SLIP_ANGLE, _ENGAGEMENT, _VERTICAL_SPEED, _NORMAL_FORCE, _SINKAGE,
+ _DRAWBAR_PULL, _LATERAL_FORCE, _RESISTING_TORQUE, _RUT,
+ _IN_SOIL) = range(len(STATE_ROWS))  # fmt: skip
+
+# World vectors of each wheel the contact step writes, (len(VECTOR_ROWS), n, 3).
+VECTOR_ROWS = ("force", "torque", "heading", "bottom")
+_FORCE, _TORQUE, _HEADING, _BOTTOM = range(len(VECTOR_ROWS))
+
+# Lookup constants of a rut grid: 1 / cell and the shifts that put cell centres on integers.
+GRID_ROWS = ("inverse_cell", "shift_x", "shift_y")
+
+_JIT = {"cache": True, "nogil": True, "error_model": "numpy"}
+
+
+@numba.njit(
+    "UniTuple(float64, 6)(float64, float64, float64, float64, float64, float64, float64,"
+    " float64[::1], float64[::1], float64[::1])",
+    **_JIT,
+)
+def wheel_forces(sinkage, slip, slip_angle, rut_depth, radius, width, modulus, soil,
+                 nodes, weights):  # pragma: no cover - compiled
+    """Forces of one wheel; the equations are those of :mod:`rot_ros.terramechanics.wheel`.
+
+    Returns:
+        normal force W, drawbar pull DP, lateral force F_y, resisting torque T, entry
+        angle theta_e and exit angle theta_2.
+    """
+    r, b, k = radius, width, modulus
+    h = min(max(sinkage, 0.0), r)
+    s = max(slip, MIN_SLIP)
+    floor = max(rut_depth, 0.0)
+    reload_stiffness = soil[_RELOAD_STIFFNESS]
+    exponent = soil[_N]
+    r_minus_h = r - h
+    cos_entry = min((r_minus_h + floor) / r, 1.0)
+    t_e = math.acos(cos_entry)
+    peak_fraction = max(s * soil[_C2] + soil[_C1], 0.0)
+    if soil[_PEAK_CAN_PASS_ENTRY] > 0.0:
+        peak_fraction = min(peak_fraction, 1.0)
+    t_m = peak_fraction * t_e
+    t_2 = 0.0
+    if soil[_REAR_ANGLE_RATIO] > 0.0:
+        t_2 = -math.acos(1.0 - soil[_REAR_ANGLE_RATIO] * (1.0 - cos_entry))
+    nu = 1.0 - s / (1.0 + min(s, 0.0))
+    nu_sin_t_e = nu * math.sin(t_e)
+    lateral_rate = -nu * abs(math.tan(slip_angle)) * r / (
+        soil[_LATERAL_K] + soil[_LATERAL_K_PER_RAD] * abs(slip_angle))
+    shear_scale = r / soil[_SHEAR_K]
+    tan_phi, cohesion = soil[_TAN_PHI], soil[_COHESION]
+    linear, quadratic = soil[_BULLDOZE_LINEAR], soil[_BULLDOZE_QUADRATIC]
+    front_span, rear_span = t_e - t_m, t_m - t_2
+    rb = r * b
+    # sums over both regions of (sigma cos + tau sin) w, (tau cos - sigma sin) w, tau w
+    # and the lateral integrand times w
+    normal = pull = torque = lateral = 0.0
+    count = nodes.size
+    for j in range(count):
+        # the front node j sets the normal stress of the rear node mirrored to it
+        theta_front = t_m + nodes[j] * front_span
+        front_depth = math.cos(theta_front) * r - r_minus_h
+        sigma = max(front_depth, 0.0)
+        if exponent != 1.0:
+            sigma = sigma**exponent
+        sigma *= k
+        if floor > 0.0:  # reload line of the rut
+            sigma = min(sigma, front_depth * reload_stiffness - floor * reload_stiffness)
+        mirrored = count - 1 - j
+        for theta, weight in ((theta_front, weights[j] * front_span),
+                              (t_2 + nodes[mirrored] * rear_span, weights[mirrored] * rear_span)):
+            cos, sin = math.cos(theta), math.sin(theta)
+            depth = cos * r - r_minus_h
+            gap = t_e - theta
+            strength = sigma * tan_phi + cohesion
+            shear = (nu * sin + gap - nu_sin_t_e) * shear_scale
+            tau = strength * math.copysign(-math.expm1(-abs(shear)), shear)
+            bulldozing = (depth * quadratic + linear) * depth * (r - depth * cos)
+            lateral_integrand = (bulldozing + strength * rb) * math.expm1(lateral_rate * gap)
+            normal += (sigma * cos + tau * sin) * weight
+            pull += (tau * cos - sigma * sin) * weight
+            torque += tau * weight
+            lateral += lateral_integrand * weight
+    if slip_angle > 0.0:
+        lateral_sign = 1.0
+    elif slip_angle < 0.0:
+        lateral_sign = -1.0
+    else:
+        lateral_sign = 0.0
+    return (max(normal * rb, 0.0), pull * rb, lateral * lateral_sign, torque * rb * r, t_e, t_2)
+
+
+@numba.njit(
+    "void(float64[::1], float64[::1], float64[::1], float64[::1], float64[::1], float64[::1],"
+    " float64[::1], float64[::1], float64[::1], float64[::1], float64[:, ::1])",
+    **_JIT,
+)
+def wheel_forces_into(sinkage, slip, slip_angle, rut_depth, radius, width, modulus, soil,
+                      nodes, weights, out):  # pragma: no cover - compiled
+    """:func:`wheel_forces` of every wheel, into the rows ``FORCE_ROWS`` of ``out``."""
+    for i in range(radius.size):
+        values = wheel_forces(sinkage[i], slip[i], slip_angle[i], rut_depth[i], radius[i],
+                              width[i], modulus[i], soil, nodes, weights)
+        for row in range(6):
+            out[row, i] = values[row]
+
+
+@numba.njit("float64(float64[:, ::1], float64[::1], float64, float64)", **_JIT)
+def rut_depth(depth, lookup, x, y):  # pragma: no cover - compiled
+    """Rut depth at (x, y): bilinear between cell centres, constant in the outer half
+    cell, 0 outside the grid (:meth:`SoilGrid.rut_depth_at`)."""
+    ny, nx = depth.shape
+    px = x * lookup[0] + lookup[1]  # in cells from the centre of cell [0, 0]
+    py = y * lookup[0] + lookup[2]
+    if not (-0.5 <= px < nx - 0.5 and -0.5 <= py < ny - 0.5):
+        return 0.0
+    cx = min(max(px, 0.0), nx - 1.0)
+    cy = min(max(py, 0.0), ny - 1.0)
+    ix = min(int(cx), max(nx - 2, 0))
+    iy = min(int(cy), max(ny - 2, 0))
+    fx, fy = cx - ix, cy - iy
+    jx = ix + 1 if nx > 1 else ix
+    jy = iy + 1 if ny > 1 else iy
+    lower = (depth[iy, jx] - depth[iy, ix]) * fx + depth[iy, ix]
+    upper = (depth[jy, jx] - depth[jy, ix]) * fx + depth[jy, ix]
+    return (upper - lower) * fy + lower
+
+
+@numba.njit("void(float64[:, ::1], float64[::1], float64[:, :], float64[::1])", **_JIT)
+def rut_depths_into(depth, lookup, points, out):  # pragma: no cover - compiled
+    """:func:`rut_depth` at each row (x, y, ...) of ``points``, into ``out``."""
+    for i in range(points.shape[0]):
+        out[i] = rut_depth(depth, lookup, points[i, 0], points[i, 1])
+
+
+@numba.njit(
+    "UniTuple(float64, 3)(float64, float64, float64, float64, float64, float64, float64)",
+    **_JIT,
+)
+def _rotate(qx, qy, qz, qw, ax, ay, az):  # pragma: no cover - compiled
+    """Vector a rotated by the unit quaternion (x, y, z, w): a + 2 w (v x a) + 2 v x (v x a)."""
+    tx = 2.0 * (qy * az - qz * ay)
+    ty = 2.0 * (qz * ax - qx * az)
+    tz = 2.0 * (qx * ay - qy * ax)
+    return (ax + qw * tx + (qy * tz - qz * ty),
+            ay + qw * ty + (qz * tx - qx * tz),
+            az + qw * tz + (qx * ty - qy * tx))
+
+
+@numba.njit("UniTuple(float64, 3)(float64, float64, float64)", **_JIT)
+def _unit(x, y, z):  # pragma: no cover - compiled
+    """The vector scaled to unit length (zero stays zero)."""
+    norm = max(math.sqrt(x * x + y * y + z * z), 1e-12)
+    return x / norm, y / norm, z / norm
+
+
+@numba.njit(
+    "int64(float64[:, ::1], float64[:, ::1], float64[::1], float64[:, ::1], float64[:, ::1],"
+    " float64[::1], float64[::1], float64[::1], float64[::1], float64[:, ::1], float64[::1],"
+    " float64[:, ::1], float64[:, :, ::1])",
+    **_JIT,
+)
+def contact_step(links, local_axes, surface, normal, wheels, soil, step, nodes, weights,
+                 rut_grid, lookup, state, vectors):  # pragma: no cover - compiled
+    """One step of the soft-soil contact of every wheel (:class:`SoftSoilContact`).
+
+    Args:
+        links: (n, 13) per wheel link: frame position, orientation (x, y, z, w), linear
+            and angular velocity, world frame, as PyBullet's getLinkStates gives them.
+        local_axes: (n, 3) drive axis of each wheel in its link frame.
+        surface: (n,) height of the undisturbed soil under each wheel centre [m].
+        normal: (n, 3) soil normal there.
+        wheels: Per-wheel constants, rows ``WHEEL_ROWS``.
+        soil: Soil constants, ``SOIL_ROWS``.
+        step: Step constants, ``STEP_ROWS``.
+        nodes: Gauss-Legendre nodes on [0, 1].
+        weights: Their weights.
+        rut_grid: (ny, nx) rut depths; ``lookup`` its ``GRID_ROWS``.
+        state: Rows ``STATE_ROWS``, read and written.
+        vectors: Rows ``VECTOR_ROWS``, written.
+
+    Returns:
+        -1, or the index of the wheel sunk deepest below its radius (nothing is written
+        then but the sinkage row).
+    """
+    n = links.shape[0]
+    deepest, deepest_excess = -1, 0.0
+    for i in range(n):
+        r = wheels[_RADIUS, i]
+        axle_x, axle_y, axle_z = _rotate(links[i, 3], links[i, 4], links[i, 5], links[i, 6],
+                                         local_axes[i, 0], local_axes[i, 1], local_axes[i, 2])
+        nx, ny, nz = normal[i, 0], normal[i, 1], normal[i, 2]
+        # lowest rim point: the rim direction closest to -normal, perpendicular to the axle
+        along = nx * axle_x + ny * axle_y + nz * axle_z
+        down_x, down_y, down_z = _unit(along * axle_x - nx, along * axle_y - ny,
+                                       along * axle_z - nz)
+        sinkage = surface[i] - (links[i, 2] + r * down_z)
+        state[_SINKAGE, i] = sinkage
+        vectors[_BOTTOM, i, 0] = links[i, 0] + r * down_x
+        vectors[_BOTTOM, i, 1] = links[i, 1] + r * down_y
+        vectors[_BOTTOM, i, 2] = links[i, 2] + r * down_z
+        if sinkage - r > deepest_excess:
+            deepest, deepest_excess = i, sinkage - r
+    if deepest >= 0:
+        return deepest
+
+    floor_speed = step[_SLIP_SPEED_FLOOR]
+    max_slip = step[_MAX_SLIP]
+    for i in range(n):
+        r = wheels[_RADIUS, i]
+        x, y = links[i, 0], links[i, 1]
+        axle_x, axle_y, axle_z = _rotate(links[i, 3], links[i, 4], links[i, 5], links[i, 6],
+                                         local_axes[i, 0], local_axes[i, 1], local_axes[i, 2])
+        vx, vy, vz = links[i, 7], links[i, 8], links[i, 9]
+        nx, ny, nz = normal[i, 0], normal[i, 1], normal[i, 2]
+        heading_x, heading_y, heading_z = _unit(axle_y * nz - axle_z * ny,
+                                                axle_z * nx - axle_x * nz,
+                                                axle_x * ny - axle_y * nx)
+        sinkage = state[_SINKAGE, i]
+        lateral_speed = vx * axle_x + vy * axle_y + vz * axle_z
+        rim = r * (links[i, 10] * axle_x + links[i, 11] * axle_y + links[i, 12] * axle_z)
+        forward = vx * heading_x + vy * heading_y + vz * heading_z
+        vertical = vx * nx + vy * ny + vz * nz
+
+        # the faster of rim and centre sets the sense of rolling and the slip's reference
+        # speed; at rest the last sense holds (rounding noise must not pick it)
+        direction = math.copysign(1.0, state[_DIRECTION, i] * step[_HYSTERESIS] + rim + forward)
+        speed = max(abs(rim), abs(forward))
+        reference = max(speed, floor_speed)
+        kinematic_slip = min(max((rim - forward) * direction / reference, -max_slip), max_slip)
+        kinematic_angle = math.atan2(lateral_speed, max(abs(forward), floor_speed))
+        kinematic_engagement = min(speed / floor_speed, 1.0)
+        # first-order relaxation over the distance rolled, integrated exactly
+        settled = -math.expm1(reference * step[_RELAXATION_RATE])
+        slip = state[_SLIP, i] + (kinematic_slip - state[_SLIP, i]) * settled
+        slip_angle = state[_SLIP_ANGLE, i] + (kinematic_angle - state[_SLIP_ANGLE, i]) * settled
+        engagement = state[_ENGAGEMENT, i] + (kinematic_engagement
+                                              - state[_ENGAGEMENT, i]) * settled
+
+        # the soil the wheel meets lies half a radius ahead of its centre
+        ahead = direction * 0.5 * r
+        rut = rut_depth(rut_grid, lookup, x + heading_x * ahead, y + heading_y * ahead)
+        static, soil_pull, soil_lateral, soil_torque, _, _ = wheel_forces(
+            sinkage, slip, slip_angle, rut, r, wheels[_WIDTH, i], wheels[_MODULUS, i], soil,
+            nodes, weights)
+
+        # normal force at the end of the step (backward Euler on the soil's stiffness and
+        # damping); the rest of the rover's pull from the wheel's acceleration last step
+        modulus = wheels[_MODULUS, i]
+        depth = min(max(sinkage, step[_MIN_DEPTH]), r)
+        stiffness_step = static * step[_VIRGIN_STIFFNESS_STEP] / depth
+        if rut > 0.0:
+            engaged = depth - rut
+            if soil[_RELOAD_STIFFNESS] * engaged < modulus * depth ** soil[_N]:
+                stiffness_step = wheels[_RELOAD_PATCH_STEP, i] * math.sqrt(
+                    max(engaged, step[_MIN_DEPTH]))
+        step_per_mass = wheels[_STEP_PER_MASS, i]
+        predicted = (vertical + (vertical - state[_VERTICAL_SPEED, i])
+                     - step_per_mass * state[_NORMAL_FORCE, i])
+        resistance = (min(sinkage * step[_DAMPING_ONSET_RATE], 1.0) * wheels[_DAMPING, i]
+                      + stiffness_step)
+        in_soil = sinkage > 0.0
+        normal_force = 0.0
+        if in_soil:
+            normal_force = max((static - resistance * predicted)
+                               / (resistance * step_per_mass + 1.0), 0.0)
+        # the rolling wheel's tangential stresses fade out at rest
+        drawbar_pull = direction * engagement * soil_pull
+        lateral_force = soil_lateral * engagement
+        resisting_torque = soil_torque * engagement
+
+        spin = -direction * resisting_torque
+        pull, side, press = drawbar_pull, lateral_force, normal_force  # short lines
+        vectors[_FORCE, i, 0] = heading_x * pull + axle_x * side + nx * press
+        vectors[_FORCE, i, 1] = heading_y * pull + axle_y * side + ny * press
+        vectors[_FORCE, i, 2] = heading_z * pull + axle_z * side + nz * press
+        vectors[_TORQUE, i, 0] = axle_x * spin
+        vectors[_TORQUE, i, 1] = axle_y * spin
+        vectors[_TORQUE, i, 2] = axle_z * spin
+        vectors[_HEADING, i, 0] = heading_x
+        vectors[_HEADING, i, 1] = heading_y
+        vectors[_HEADING, i, 2] = heading_z
+
+        state[_DIRECTION, i] = direction
+        state[_SLIP, i] = slip
+        state[_SLIP_ANGLE, i] = slip_angle
+        state[_ENGAGEMENT, i] = engagement
+        state[_VERTICAL_SPEED, i] = vertical
+        state[_NORMAL_FORCE, i] = normal_force
+        state[_SINKAGE, i] = max(sinkage, 0.0)
+        state[_DRAWBAR_PULL, i] = drawbar_pull
+        state[_LATERAL_FORCE, i] = lateral_force
+        state[_RESISTING_TORQUE, i] = resisting_torque
+        state[_RUT, i] = rut
+        state[_IN_SOIL, i] = 1.0 if in_soil else 0.0
+    return -1
