@@ -7,7 +7,10 @@ Run ``python benchmarks/bench_graph.py`` for a short report, ``--json`` for one 
 - *overhead*: the same design simulated in this process (``evaluate``) and through a sim
   node process (Evaluate action round trip seen by a client), medians over repeats; once
   with nobody listening to the telemetry and once with a subscriber on every telemetry
-  topic (then the messages are built and sent).
+  topic (then the messages are built and sent). And *pipelined*, as the optimizer uses a
+  worker: the next goal is sent while one runs, so it waits at the worker and starts when
+  the running one ends; the figure is the time per evaluation of a block of such goals
+  against a block of in-process evaluations (blocks alternate).
 - *parallel*: ``rot optimize`` on a one-scenario study with two workers and the reference
   study's population (40), without telemetry and with the default policy; its
   ``parallel_efficiency`` is the sum of evaluation wall times over wall time x
@@ -61,11 +64,10 @@ ROOT = Path(__file__).resolve().parents[1]
 
 
 def _wait(future, timeout: float):
-    deadline = time.monotonic() + timeout
-    while not future.done():
-        if time.monotonic() > deadline:
-            raise TimeoutError("no answer from the sim node")
-        time.sleep(0.001)
+    done = threading.Event()
+    future.add_done_callback(lambda _: done.set())
+    if not done.wait(timeout):
+        raise TimeoutError("no answer from the sim node")
     return future.result()
 
 
@@ -122,7 +124,26 @@ def measure_overhead(scenario: str, repeats: int, domain_id: int) -> dict[str, o
                     local.append(evaluate("exomars", {}, scenario).wall_time_s)
             return trips, served, local
 
+        def pipelined(goal: Evaluate.Goal, count: int) -> float:
+            """Seconds per evaluation with one goal waiting at the worker (it holds two)."""
+            started = time.perf_counter()
+            results = []
+            for number in range(count):
+                if number >= 2:
+                    _wait(results[number - 2], 600.0)
+                results.append(_wait(client.send_goal_async(goal), 60.0).get_result_async())
+            for result in results[-2:]:
+                _wait(result, 600.0)
+            return (time.perf_counter() - started) / count
+
+        def in_process(count: int) -> float:
+            started = time.perf_counter()
+            for _ in range(count):
+                evaluate("exomars", {}, scenario)
+            return (time.perf_counter() - started) / count
+
         quiet_trips, quiet_served, quiet_local = round_trips(plain)
+        blocks = [(in_process(repeats), pipelined(plain, repeats)) for _ in range(3)]
         subscriptions = _subscribe_telemetry(node, names.sim_namespace(scenario, 0))
         time.sleep(1.0)  # discovery of the new subscriptions
         busy_trips, busy_served, busy_local = round_trips(watched)
@@ -142,8 +163,12 @@ def measure_overhead(scenario: str, repeats: int, domain_id: int) -> dict[str, o
                                                                         strict=True)),
                 "overhead_fraction": (trip - in_process) / in_process}
 
+    local_s = statistics.median(local for local, _ in blocks)
+    pipelined_s = statistics.median(through for _, through in blocks)
     return {"scenario": scenario, "repeats": repeats,
             "no_subscribers": figures(quiet_trips, quiet_served, quiet_local),
+            "pipelined": {"in_process_s": local_s, "per_evaluation_s": pipelined_s,
+                          "overhead_fraction": pipelined_s / local_s - 1.0},
             "telemetry_subscribed": figures(busy_trips, busy_served, busy_local),
             "target_fraction": OVERHEAD_TARGET}
 
@@ -230,7 +255,9 @@ def main(argv: list[str] | None = None) -> int:
           f"{overhead['no_subscribers']['round_trip_s']:.3f} s "
           f"({overhead['no_subscribers']['overhead_fraction']:+.1%}), with telemetry "
           f"subscribers {overhead['telemetry_subscribed']['round_trip_s']:.3f} s "
-          f"({overhead['telemetry_subscribed']['overhead_fraction']:+.1%}); target "
+          f"({overhead['telemetry_subscribed']['overhead_fraction']:+.1%}); pipelined as the "
+          f"optimizer sends jobs {overhead['pipelined']['per_evaluation_s']:.3f} s per "
+          f"evaluation ({overhead['pipelined']['overhead_fraction']:+.1%}); target "
           f"<= {OVERHEAD_TARGET:.0%}")
     print(f"parallel efficiency, {parallel['workers']} workers on {parallel['cpu_cores']} "
           f"cores: {parallel['parallel_efficiency']:.2f} ({parallel['evaluations']} "

@@ -211,12 +211,12 @@ class OptimizerNode(Node):
         self.constraints = Constraints.from_mapping(self.study.constraints)
         self.finished = Future()
         self._stop = threading.Event()
-        self._designs = self.create_publisher(Design, names.DESIGNS_TOPIC, qos.log())
-        self._results = self.create_publisher(ResultMsg, names.RESULTS_TOPIC, qos.log())
-        self._summaries = self.create_publisher(GenerationSummary, names.GENERATIONS_TOPIC,
+        self._designs = qos.create_publisher(self, Design, names.DESIGNS_TOPIC, qos.log())
+        self._results = qos.create_publisher(self, ResultMsg, names.RESULTS_TOPIC, qos.log())
+        self._summaries = qos.create_publisher(self, GenerationSummary, names.GENERATIONS_TOPIC,
                                                 qos.log())
-        self._descriptions = self.create_publisher(String, ROBOT_DESCRIPTION_TOPIC, qos.log())
-        self._replays = self.create_publisher(ResultMsg, REPLAYS_TOPIC, qos.log())
+        self._descriptions = qos.create_publisher(self, String, ROBOT_DESCRIPTION_TOPIC, qos.log())
+        self._replays = qos.create_publisher(self, ResultMsg, REPLAYS_TOPIC, qos.log())
         dispatching = {"heartbeat_timeout": heartbeat_timeout, "max_attempts": max_attempts}
         self.dispatcher = Dispatcher(self, **dispatching, on_result=self._publish_result)
         # made now, so that it knows the workers when the replays start

@@ -113,7 +113,8 @@ class EvaluationServer:
         self.recorded = recorded
         self._progress = time.monotonic()  # last sign of life of the running evaluation
         self._stalled = False
-        self._status = node.create_publisher(WorkerStatus, names.WORKERS_TOPIC, qos.latched())
+        self._status = qos.create_publisher(node, WorkerStatus, names.WORKERS_TOPIC,
+                                           qos.latched())
         self._server = ActionServer(
             node, Evaluate, "evaluate", execute_callback=self._execute,
             goal_callback=self._on_goal, handle_accepted_callback=self._on_accepted,

@@ -7,10 +7,18 @@
 - *telemetry*: recent samples only; a slow subscriber loses old samples rather than
   slowing the simulation.
 - *requests*: a service's queue of requests, deep enough that a flood is answered.
+
+Publishers are made by :func:`create_publisher`, without rclpy's default QoS event
+handlers (see there).
 """
 
 from __future__ import annotations
 
+from typing import Any
+
+from rclpy.event_handler import PublisherEventCallbacks
+from rclpy.node import Node
+from rclpy.publisher import Publisher
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
 LOG_DEPTH = 100_000
@@ -46,3 +54,23 @@ def requests(depth: int) -> QoSProfile:
     return QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=depth,
                       reliability=ReliabilityPolicy.RELIABLE,
                       durability=DurabilityPolicy.VOLATILE)
+
+
+def create_publisher(node: Node, msg_type: Any, topic: str, profile: QoSProfile) -> Publisher:
+    """A publisher without rclpy's default QoS event handlers.
+
+    rclpy gives every publisher two (incompatible QoS, incompatible type), and every
+    handler is one more entity the executor puts into its wait set and checks at each
+    wake-up: the sim node's 18 publishers made them most of the cost of serving a goal
+    (about 4 ms of Python per goal). A subscriber whose QoS does not match still reports
+    it on its own side.
+
+    Args:
+        node: The owner.
+        msg_type: Message class.
+        topic: Topic name.
+        profile: QoS profile.
+    """
+    return node.create_publisher(
+        msg_type, topic, profile,
+        event_callbacks=PublisherEventCallbacks(use_default_callbacks=False))

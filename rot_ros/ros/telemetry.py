@@ -137,22 +137,22 @@ class RoverTelemetry:
         self.namespace = namespace.rstrip("/")
         self.period = 1.0 / rate_hz if rate_hz > 0.0 else math.inf
         topic = self._topic
-        self._design = node.create_publisher(Design, topic("design"), qos.latched())
-        self._description = node.create_publisher(String, topic("robot_description"),
+        self._design = qos.create_publisher(node, Design, topic("design"), qos.latched())
+        self._description = qos.create_publisher(node, String, topic("robot_description"),
                                                   qos.latched())
-        self._tf_static = node.create_publisher(TFMessage, topic("tf_static"), qos.latched())
-        self._terrain = node.create_publisher(MarkerArray, topic("terrain"), qos.latched())
+        self._tf_static = qos.create_publisher(node, TFMessage, topic("tf_static"), qos.latched())
+        self._terrain = qos.create_publisher(node, MarkerArray, topic("terrain"), qos.latched())
         sampled = qos.telemetry(TELEMETRY_DEPTH)
-        self._odom = node.create_publisher(Odometry, topic("odom"), sampled)
-        self._joints = node.create_publisher(JointState, topic("joint_states"), sampled)
-        self._imu = node.create_publisher(Imu, topic("imu"), sampled)
-        self._tf = node.create_publisher(TFMessage, topic("tf"), sampled)
-        self._forces = node.create_publisher(MarkerArray, topic("contact_forces"), sampled)
-        self._ruts = node.create_publisher(MarkerArray, topic("ruts"), qos.telemetry(10))
+        self._odom = qos.create_publisher(node, Odometry, topic("odom"), sampled)
+        self._joints = qos.create_publisher(node, JointState, topic("joint_states"), sampled)
+        self._imu = qos.create_publisher(node, Imu, topic("imu"), sampled)
+        self._tf = qos.create_publisher(node, TFMessage, topic("tf"), sampled)
+        self._forces = qos.create_publisher(node, MarkerArray, topic("contact_forces"), sampled)
+        self._ruts = qos.create_publisher(node, MarkerArray, topic("ruts"), qos.telemetry(10))
         # every wheel a rover can have (their names are WHEEL_ORDER's), now: a recorder
         # then subscribes while the node starts, not while the first telemetry goal waits
         self._wheel_publishers: dict[str, Publisher] = {
-            wheel: node.create_publisher(WrenchStamped, topic(f"wheel_forces/{wheel}"),
+            wheel: qos.create_publisher(node, WrenchStamped, topic(f"wheel_forces/{wheel}"),
                                          qos.telemetry(TELEMETRY_DEPTH))
             for wheel in WHEEL_ORDER}
         self._frames: FrameTree | None = None
