@@ -164,6 +164,10 @@ class RoverTelemetry:
         self._previous: Sample | None = None
         self._acceleration = np.zeros(3)
         self._tracks: list[list[np.ndarray]] = []
+        # the last terrain built, by the relief it shows: a scenario's terrain is mostly the
+        # same for every design, and its mesh takes tens of milliseconds to build
+        self._terrain_of: tuple[bytes, float, tuple[float, ...], bool] | None = None
+        self._terrain_marker: Marker | None = None
 
     def _topic(self, name: str) -> str:
         return f"{self.namespace}/{name}"
@@ -236,8 +240,12 @@ class RoverTelemetry:
             _transform_msg(t, stamp) for t in self._frames.joint_transforms(zeros, moving=False)]))
         self._ruts.publish(MarkerArray(markers=[delete_all(WORLD_FRAME, stamp, "ruts")]))
         if relief is not None:
-            self._terrain.publish(MarkerArray(markers=[
-                terrain_marker(relief, WORLD_FRAME, stamp, soft=soft)]))
+            shown = (relief.heights.tobytes(), relief.cell, tuple(relief.origin), soft)
+            if self._terrain_marker is None or shown != self._terrain_of:
+                self._terrain_marker = terrain_marker(relief, WORLD_FRAME, stamp, soft=soft)
+                self._terrain_of = shown
+            self._terrain_marker.header.stamp = stamp
+            self._terrain.publish(MarkerArray(markers=[self._terrain_marker]))
 
     def observe(self, sample: Sample, grid: SoilGrid | None = None,
                 relief: Relief | None = None) -> bool:

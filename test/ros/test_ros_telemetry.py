@@ -183,6 +183,27 @@ def test_terrain_marker_covers_the_relief(run) -> None:
     assert points[:, 2].max() == pytest.approx(relief.heights.max())
 
 
+def test_terrain_is_rebuilt_only_when_the_relief_changes(ros) -> None:
+    namespace = f"{NAMESPACE}_terrain"
+    received = []
+    subscription = ros.node.create_subscription(MarkerArray, f"{namespace}/terrain",
+                                                received.append, qos.latched(10))
+    telemetry = RoverTelemetry(ros.node, namespace, RATE)
+    ros.wait_for(telemetry.wants_terrain, 10.0, "the terrain subscriber")
+    model = get_concept("exomars").build({})
+    flat = Relief(np.zeros((11, 21)), 0.1)
+    raised = Relief(np.full((11, 21), 0.05), 0.1)
+    for origin_time, relief in ((10.0, flat), (20.0, flat), (30.0, raised), (40.0, flat)):
+        telemetry.begin(model, relief, soft=True, origin_time=origin_time)
+    ros.wait_for(lambda: len(received) == 4, 10.0, "four terrain messages")
+    ros.node.destroy_subscription(subscription)
+    markers = [msg.markers[0] for msg in received]
+    assert [time_seconds(m.header.stamp) for m in markers] == [10.0, 20.0, 30.0, 40.0]
+    tops = [max(p.z for p in m.points) for m in markers]
+    assert tops == pytest.approx([0.0, 0.0, 0.05, 0.0])
+    assert markers[1].points == markers[0].points == markers[3].points
+
+
 def test_large_reliefs_are_coarsened_under_the_triangle_budget() -> None:
     relief = Relief(np.random.default_rng(1).normal(0.0, 0.01, (301, 401)), 0.01)
     coarse = coarsened(relief, max_triangles=20_000)
