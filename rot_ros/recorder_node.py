@@ -155,8 +155,8 @@ class RecorderNode(Node):
                 self._ignored.add(topic)
                 self.get_logger().warning(f"not recording {topic} ({types[0]}): {error}")
                 continue
-            self._recorded[topic] = self.create_subscription(
-                message_type, topic, self._writer_of(channel), subscription_qos(profiles),
+            self._recorded[topic] = qos.create_subscription(
+                self, message_type, topic, self._writer_of(channel), subscription_qos(profiles),
                 raw=True, callback_group=self._group)
 
     def _writer_of(self, channel: int) -> Callable[[bytes, dict], None]:

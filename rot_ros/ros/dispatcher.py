@@ -186,8 +186,8 @@ class Dispatcher:
         self._events: deque[tuple[str, _Attempt, Future]] = deque()
         self._closed = False
         self._group = MutuallyExclusiveCallbackGroup()
-        node.create_subscription(WorkerStatus, names.WORKERS_TOPIC, self._on_status,
-                                 qos.latched(1000), callback_group=self._group)
+        qos.create_subscription(node, WorkerStatus, names.WORKERS_TOPIC, self._on_status,
+                                qos.latched(1000), callback_group=self._group)
         self._timer = node.create_timer(TICK_PERIOD, self._tick, callback_group=self._group)
         self._wake = node.create_guard_condition(self._tick, callback_group=self._group)
 

@@ -79,12 +79,12 @@ class RunMonitor:
         rclpy.init(context=self.context, domain_id=domain_id)
         self.node = Node("rot_optimize_monitor", context=self.context,
                          start_parameter_services=False)
-        self.node.create_subscription(ResultMsg, names.RESULTS_TOPIC, self._on_result,
-                                      qos.log())
-        self.node.create_subscription(GenerationSummary, names.GENERATIONS_TOPIC,
-                                      self._on_summary, qos.log())
-        self.node.create_subscription(WorkerStatus, names.WORKERS_TOPIC, self._on_heartbeat,
-                                      qos.latched(1000))
+        qos.create_subscription(self.node, ResultMsg, names.RESULTS_TOPIC, self._on_result,
+                                qos.log())
+        qos.create_subscription(self.node, GenerationSummary, names.GENERATIONS_TOPIC,
+                                self._on_summary, qos.log())
+        qos.create_subscription(self.node, WorkerStatus, names.WORKERS_TOPIC,
+                                self._on_heartbeat, qos.latched(1000))
         self._executor = SingleThreadedExecutor(context=self.context)
         self._executor.add_node(self.node)
         self._thread = threading.Thread(target=self._spin, name="monitor", daemon=True)

@@ -8,18 +8,19 @@
   slowing the simulation.
 - *requests*: a service's queue of requests, deep enough that a flood is answered.
 
-Publishers are made by :func:`create_publisher`, without rclpy's default QoS event
-handlers (see there).
+The graph's own publishers and subscriptions are made by :func:`create_publisher` and
+:func:`create_subscription`, without rclpy's default QoS event handlers (see there).
 """
 
 from __future__ import annotations
 
 from typing import Any
 
-from rclpy.event_handler import PublisherEventCallbacks
+from rclpy.event_handler import PublisherEventCallbacks, SubscriptionEventCallbacks
 from rclpy.node import Node
 from rclpy.publisher import Publisher
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.subscription import Subscription
 
 LOG_DEPTH = 100_000
 """History kept by *log* publishers: more than the designs x scenarios of a large study."""
@@ -59,11 +60,12 @@ def requests(depth: int) -> QoSProfile:
 def create_publisher(node: Node, msg_type: Any, topic: str, profile: QoSProfile) -> Publisher:
     """A publisher without rclpy's default QoS event handlers.
 
-    rclpy gives every publisher two (incompatible QoS, incompatible type), and every
-    handler is one more entity the executor puts into its wait set and checks at each
-    wake-up: the sim node's 18 publishers made them most of the cost of serving a goal
-    (about 4 ms of Python per goal). A subscriber whose QoS does not match still reports
-    it on its own side.
+    rclpy gives every publisher and subscription two (incompatible QoS, incompatible
+    type), and every handler is one more entity the executor puts into its wait set and
+    checks at each wake-up, in Python: the sim node's 18 publishers made them most of the
+    cost of serving a goal (about 4 ms per goal), and the recorder's subscriptions to
+    every topic of the graph most of the cost of each message it writes. The other end
+    of a topic whose QoS does not match still reports it.
 
     Args:
         node: The owner.
@@ -74,3 +76,21 @@ def create_publisher(node: Node, msg_type: Any, topic: str, profile: QoSProfile)
     return node.create_publisher(
         msg_type, topic, profile,
         event_callbacks=PublisherEventCallbacks(use_default_callbacks=False))
+
+
+def create_subscription(node: Node, msg_type: Any, topic: str, callback: Any,
+                        profile: QoSProfile, **options: Any) -> Subscription:
+    """A subscription without rclpy's default QoS event handlers (see
+    :func:`create_publisher`).
+
+    Args:
+        node: The owner.
+        msg_type: Message class.
+        topic: Topic name.
+        callback: Called with each message.
+        profile: QoS profile.
+        **options: Further arguments of ``Node.create_subscription`` (callback group, raw).
+    """
+    return node.create_subscription(
+        msg_type, topic, callback, profile,
+        event_callbacks=SubscriptionEventCallbacks(use_default_callbacks=False), **options)
