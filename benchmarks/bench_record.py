@@ -3,9 +3,9 @@
 Run ``python benchmarks/bench_record.py`` for a short report, ``--json`` for one JSON object,
 ``--skip-demo`` to leave out the demo study (17 designs x 7 scenarios, a few minutes).
 
-The same small study (scenarios C, D, F; 6 designs x 2 generations after the nominal) runs
-through a node graph of its own (one sim node per scenario, the optimizer, and the
-recorder or not):
+The same study (scenarios C, D, F; ``--population`` designs, 6 by default, x
+``--generations``, 2 by default, after the nominal) runs through a node graph of its own
+(one sim node per scenario, the optimizer, and the recorder or not):
 
 - *overhead*: the study's wall time (``summary.json`` ``wall_time_s``: from the first
   dispatch to the end) without a recorder, with the recorder and telemetry ``none``
@@ -50,13 +50,14 @@ SCENARIOS = ["C", "D", "F"]
 MB = 1e6
 
 
-def write_study(path: Path) -> Path:
-    """The small ExoMars study of the overhead and size figures."""
+def write_study(path: Path, population: int, generations: int) -> Path:
+    """The ExoMars study of the overhead and size figures."""
     path.write_text(yaml.safe_dump({
         "name": "bench_record", "rover": "exomars",
         "parameters": {"wheel_radius": {"low": 0.11, "high": 0.14},
                        "vehicle_track": {"low": 0.9, "high": 1.1}},
-        "scenarios": SCENARIOS, "population": 6, "generations": 2, "seed": 4}),
+        "scenarios": SCENARIOS, "population": population, "generations": generations,
+        "seed": 4}),
         encoding="utf-8")
     return path
 
@@ -96,12 +97,12 @@ CONFIGURATIONS = {"no_recorder": (False, "none"), "recorder_none": (True, "none"
                   "recorder_all": (True, "all")}
 
 
-def bench(skip_demo: bool, repeats: int) -> dict:
+def bench(skip_demo: bool, repeats: int, population: int = 6, generations: int = 2) -> dict:
     """Every figure of the module docstring; wall times are medians over ``repeats`` runs
     of each configuration, interleaved (the load of the machine drifts)."""
     with tempfile.TemporaryDirectory(prefix="bench_record_") as folder:
         base = Path(folder)
-        study = write_study(base / "study.yaml")
+        study = write_study(base / "study.yaml", population, generations)
         trials: dict[str, list[dict]] = {name: [] for name in CONFIGURATIONS}
         for repeat in range(repeats):
             for name, (record, policy) in CONFIGURATIONS.items():
@@ -154,10 +155,14 @@ def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--json", action="store_true", help="print one JSON object")
     parser.add_argument("--skip-demo", action="store_true", help="do not run the demo study")
+    parser.add_argument("--population", type=int, default=6,
+                        help="designs per generation of the overhead study (default 6)")
+    parser.add_argument("--generations", type=int, default=2,
+                        help="generations of the overhead study (default 2)")
     parser.add_argument("--repeats", type=int, default=3,
                         help="runs of each configuration (default 3)")
     args = parser.parse_args()
-    result = bench(args.skip_demo, max(args.repeats, 1))
+    result = bench(args.skip_demo, max(args.repeats, 1), args.population, args.generations)
     if args.json:
         print(json.dumps(result, indent=2))
         return 0
