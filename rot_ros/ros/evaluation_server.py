@@ -9,8 +9,9 @@ serving. Cancelling a goal stops its simulation at the next sample (a waiting go
 not start).
 
 The heartbeat (:class:`rot_interfaces.msg.WorkerStatus` on :data:`~rot_ros.ros.names.
-WORKERS_TOPIC`, latched) is published at start, on every change of state, and every
-``heartbeat_period`` seconds; an optimizer that stops hearing it treats the worker as gone.
+WORKERS_TOPIC`, latched) is published at start, on every change of state (not for every
+goal of a worker that stays busy: each heartbeat wakes every process of the graph), and
+every ``heartbeat_period`` seconds; an optimizer that stops hearing it treats the worker as gone.
 An evaluation that makes no progress (no simulation sample) for ``stall_timeout`` seconds
 has hung (a deadlock, a stuck library call): the heartbeat is then withheld, so that the
 optimizer sends the job elsewhere and ``rot optimize`` kills and restarts the worker,
@@ -113,6 +114,7 @@ class EvaluationServer:
         self.recorded = recorded
         self._progress = time.monotonic()  # last sign of life of the running evaluation
         self._stalled = False
+        self._announced = ""  # state of the last heartbeat
         self._status = qos.create_publisher(node, WorkerStatus, names.WORKERS_TOPIC,
                                            qos.latched())
         self._server = ActionServer(
@@ -149,6 +151,7 @@ class EvaluationServer:
 
     def publish_status(self) -> None:
         """Publish the heartbeat now."""
+        self._announced = self.state
         self._status.publish(WorkerStatus(
             stamp=self.node.get_clock().now().to_msg(),
             node_name=self.node.get_fully_qualified_name(), action_name=self.action_name,
@@ -180,9 +183,14 @@ class EvaluationServer:
     def _on_cancel(self, goal_handle: ServerGoalHandle) -> CancelResponse:
         return CancelResponse.ACCEPT
 
+    def _announce_change(self) -> None:
+        """Publish the heartbeat if the state changed since the last one."""
+        if self.state != self._announced:
+            self.publish_status()
+
     def _execute(self, goal_handle: ServerGoalHandle) -> Evaluate.Result:
         self._progress = time.monotonic()
-        self.publish_status()
+        self._announce_change()
         design_id = goal_handle.request.design.id
         failed = False
         try:
@@ -213,7 +221,7 @@ class EvaluationServer:
                 self._idle.set()
             following = self._waiting.popleft() if self._waiting else None
             self._running = following is not None
-        self.publish_status()
+        self._announce_change()
         if following is not None:
             following.execute()
         return Evaluate.Result(result=result_to_msg(
