@@ -5,13 +5,6 @@ from __future__ import annotations
 import numpy as np
 
 
-def cross_rows(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Row-wise cross product of (n, 3) arrays (np.cross costs ~10x more on small arrays)."""
-    return np.column_stack((a[:, 1] * b[:, 2] - a[:, 2] * b[:, 1],
-                            a[:, 2] * b[:, 0] - a[:, 0] * b[:, 2],
-                            a[:, 0] * b[:, 1] - a[:, 1] * b[:, 0]))
-
-
 def rotate_inverse(quaternion: np.ndarray, vectors: np.ndarray) -> np.ndarray:
     """Express world vectors in the frame of one quaternion (x, y, z, w).
 

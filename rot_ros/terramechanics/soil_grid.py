@@ -53,7 +53,9 @@ class SoilGrid:
         self._depth = np.zeros(self.shape)
         self._flat = self._depth.reshape(-1)
         # the compiled lookup: 1 / cell and the shifts to cells from the centre of [0, 0]
-        self._lookup = np.array([1.0 / self.cell, -x0 / self.cell - 0.5, -y0 / self.cell - 0.5])
+        lookup = {"inverse_cell": 1.0 / self.cell, "shift_x": -x0 / self.cell - 0.5,
+                  "shift_y": -y0 / self.cell - 0.5}
+        self._lookup = np.array([lookup[name] for name in kernels.GRID_ROWS])
 
     @property
     def rut_depth(self) -> np.ndarray:
