@@ -119,6 +119,7 @@ class SoftSoilContact:
         shape = (int(np.ceil((ymax - ymin) / GRID_CELL)) + 1,
                  int(np.ceil((xmax - xmin) / GRID_CELL)) + 1)
         self.grid = SoilGrid((xmin, ymin), GRID_CELL, shape)
+        self._rut_grid = self.grid.lookup  # the same arrays for the whole run
         self.vertical_mass = self._vertical_masses()
         self.bekker_modulus = self.contact.modulus
         self.damping = self._damping(model, soil, gravity)
@@ -223,11 +224,10 @@ class SoftSoilContact:
                                            dtype=float)
             normal = np.ascontiguousarray(self.relief.normal_at(links[:, 0], links[:, 1]),
                                           dtype=float)
-        depth, lookup = self.grid.lookup
         deepest = kernels.contact_step(links, self.local_axes, surface, normal, self._wheels,
                                        self.contact.soil_constants, self._step,
-                                       *self.contact.quadrature,
-                                       depth, lookup, self._states, self._vectors)
+                                       *self.contact.quadrature, *self._rut_grid,
+                                       self._states, self._vectors)
         if deepest >= 0:
             raise BoggedDownError(
                 f"wheel {self.names[deepest]} sank deeper than its radius (bogged down)")

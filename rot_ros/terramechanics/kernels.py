@@ -64,8 +64,8 @@ STATE_ROWS = (
  _IN_SOIL) = range(len(STATE_ROWS))  # fmt: skip
 
 # World vectors of each wheel the contact step writes, (len(VECTOR_ROWS), n, 3).
-VECTOR_ROWS = ("force", "torque", "heading", "bottom")
-_FORCE, _TORQUE, _HEADING, _BOTTOM = range(len(VECTOR_ROWS))
+VECTOR_ROWS = ("force", "torque", "heading", "bottom", "axle")
+_FORCE, _TORQUE, _HEADING, _BOTTOM, _AXLE = range(len(VECTOR_ROWS))
 
 # Lookup constants of a rut grid: 1 / cell and the shifts that put cell centres on integers.
 GRID_ROWS = ("inverse_cell", "shift_x", "shift_y")
@@ -255,6 +255,7 @@ def contact_step(links, local_axes, surface, normal, wheels, soil, step, nodes, 
                                        along * axle_z - nz)
         sinkage = surface[i] - (links[i, 2] + r * down_z)
         state[_SINKAGE, i] = sinkage
+        vectors[_AXLE, i, 0], vectors[_AXLE, i, 1], vectors[_AXLE, i, 2] = axle_x, axle_y, axle_z
         vectors[_BOTTOM, i, 0] = links[i, 0] + r * down_x
         vectors[_BOTTOM, i, 1] = links[i, 1] + r * down_y
         vectors[_BOTTOM, i, 2] = links[i, 2] + r * down_z
@@ -268,8 +269,7 @@ def contact_step(links, local_axes, surface, normal, wheels, soil, step, nodes, 
     for i in range(n):
         r = wheels[_RADIUS, i]
         x, y = links[i, 0], links[i, 1]
-        axle_x, axle_y, axle_z = _rotate(links[i, 3], links[i, 4], links[i, 5], links[i, 6],
-                                         local_axes[i, 0], local_axes[i, 1], local_axes[i, 2])
+        axle_x, axle_y, axle_z = vectors[_AXLE, i, 0], vectors[_AXLE, i, 1], vectors[_AXLE, i, 2]
         vx, vy, vz = links[i, 7], links[i, 8], links[i, 9]
         nx, ny, nz = normal[i, 0], normal[i, 1], normal[i, 2]
         heading_x, heading_y, heading_z = _unit(axle_y * nz - axle_z * ny,
