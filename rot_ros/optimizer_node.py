@@ -393,6 +393,7 @@ class OptimizerNode(Node):
                 self.get_logger().warning(
                     f"fewer than {self.expected_workers} workers of scenario(s) "
                     f"{', '.join(short)} after {self.workers_wait:g} s; starting anyway")
+
     def _run_generation(self, optimization: Optimization, candidates: list[Candidate]
                         ) -> list[JobKey]:
         """Publish the designs, settle the infeasible ones here, dispatch the rest.

@@ -16,8 +16,8 @@ evaluate mode for the goals that ask for it (``telemetry`` field of the goal) wh
 somebody listens, at ``telemetry_rate_hz`` per simulated second. Parameters (``ros2 param
 describe`` shows them): ``scenario``, ``worker``, ``mode``, ``telemetry_rate_hz``,
 ``constraints``, ``heartbeat_period_s``, ``stall_timeout_s``, ``recorded``, ``rover``,
-``parameter_names``,
-``parameter_values``, ``real_time_factor``, ``cmd_vel_timeout_s``, ``parent_pid``.
+``parameter_names``, ``parameter_values``, ``real_time_factor``, ``cmd_vel_timeout_s``,
+``parent_pid``.
 """
 
 from __future__ import annotations

@@ -11,7 +11,8 @@ not start).
 The heartbeat (:class:`rot_interfaces.msg.WorkerStatus` on :data:`~rot_ros.ros.names.
 WORKERS_TOPIC`, latched) is published at start, on every change of state (not for every
 goal of a worker that stays busy: each heartbeat wakes every process of the graph), and
-every ``heartbeat_period`` seconds; an optimizer that stops hearing it treats the worker as gone.
+every ``heartbeat_period`` seconds; an optimizer that stops hearing it treats the worker as
+gone.
 An evaluation that makes no progress (no simulation sample) for ``stall_timeout`` seconds
 has hung (a deadlock, a stuck library call): the heartbeat is then withheld, so that the
 optimizer sends the job elsewhere and ``rot optimize`` kills and restarts the worker,
@@ -105,7 +106,6 @@ class EvaluationServer:
         self._held = 0  # goals accepted and not finished
         self._running = False
         self._waiting: deque[ServerGoalHandle] = deque()
-        self._busy = False
         self._stopping = threading.Event()
         self._idle = threading.Event()
         self._idle.set()
@@ -133,11 +133,11 @@ class EvaluationServer:
         """``stopping``, ``busy`` or ``idle``."""
         if self._stopping.is_set():
             return WorkerStatus.STATE_STOPPING
-        return WorkerStatus.STATE_BUSY if self._busy else WorkerStatus.STATE_IDLE
+        return WorkerStatus.STATE_BUSY if self._held else WorkerStatus.STATE_IDLE
 
     def _beat(self) -> None:
         """The periodic heartbeat, withheld while a running evaluation has hung."""
-        stalled = self._busy and time.monotonic() - self._progress > self.stall_timeout
+        stalled = self._held > 0 and time.monotonic() - self._progress > self.stall_timeout
         if stalled != self._stalled:
             self._stalled = stalled
             if stalled:
@@ -163,10 +163,9 @@ class EvaluationServer:
         with self._lock:
             if self._held >= GOALS_HELD or self._stopping.is_set():
                 return GoalResponse.REJECT
-            if not self._busy:
+            if not self._held:
                 self._progress = time.monotonic()
             self._held += 1
-            self._busy = True
             self._idle.clear()
         return GoalResponse.ACCEPT
 
@@ -216,8 +215,7 @@ class EvaluationServer:
         with self._lock:
             self.evaluations += 1
             self._held -= 1
-            self._busy = self._held > 0
-            if not self._busy:
+            if not self._held:
                 self._idle.set()
             following = self._waiting.popleft() if self._waiting else None
             self._running = following is not None
