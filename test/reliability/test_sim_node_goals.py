@@ -10,10 +10,8 @@ import pytest
 
 pytest.importorskip("rclpy")
 
-from rclpy.action import ActionClient
-from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
 from reliability_helpers import DATA
-from ros_helpers import evaluate_goal, log_text, run_goal, wait_for
+from ros_helpers import connect_evaluate_client, evaluate_goal, run_goal
 
 from rot_interfaces.action import Evaluate
 from rot_interfaces.msg import Design
@@ -37,9 +35,7 @@ def processes(graph_env, tmp_path_factory):
 def _serve(processes: ProcessGroup, ros, scenario: str, label: str):
     process = processes.start(f"sim_{label}", node_command("rot_ros.sim_node", {
         "scenario": scenario, "worker": 0, "telemetry_rate_hz": 0.0}))
-    client = ActionClient(ros.node, Evaluate, names.evaluate_action(label, 0))
-    if not client.wait_for_server(timeout_sec=60.0):
-        pytest.fail(f"no action server; log:\n{log_text(process.log_path)}")
+    client = connect_evaluate_client(ros, names.evaluate_action(label, 0), process)
     return process, client
 
 
@@ -79,33 +75,16 @@ def test_a_malformed_goal_gets_an_error_result(ros, sim_c, goal, fragment) -> No
 
 
 def test_a_flood_of_goals_is_rejected_not_crashing_and_serving_goes_on(ros, sim_c) -> None:
-    process, _ = sim_c
-    # rclpy's action client loses responses to requests sent from another thread than the
-    # one handling them, so the flood is sent from a callback of the client's own group
-    group = MutuallyExclusiveCallbackGroup()
-    client = ActionClient(ros.node, Evaluate, names.evaluate_action("C", 0),
-                          callback_group=group)
-    futures: list = []
-
-    def flood() -> None:
-        timer.cancel()
-        futures.extend(client.send_goal_async(evaluate_goal("C", f"flood-{k}"))
-                       for k in range(FLOOD))
-
-    try:
-        assert client.wait_for_server(timeout_sec=30.0)
-        timer = ros.node.create_timer(0.01, flood, callback_group=group)
-        wait_for(lambda: len(futures) == FLOOD, 10.0, "the flood to be sent")
-        handles = [ros.wait_future(f, 15.0, "a flood goal response") for f in futures]
-        accepted = [h for h in handles if h.accepted]
-        assert 1 <= len(accepted) < FLOOD  # one runs, one may wait, the others are refused
-        for handle in accepted:
-            response = ros.wait_future(handle.get_result_async(), 120.0, "a flood result")
-            assert response.result.result.status == "ok"
-        ros.node.destroy_timer(timer)
-    finally:
-        client.destroy()
-    _, client = sim_c
+    process, client = sim_c
+    # all sent in one go from the client's group, before any response is handled
+    futures = ros.in_group(lambda: [client.send_goal_async(evaluate_goal("C", f"flood-{k}"))
+                                    for k in range(FLOOD)])
+    handles = [ros.wait_future(f, 15.0, "a flood goal response") for f in futures]
+    accepted = [h for h in handles if h.accepted]
+    assert 1 <= len(accepted) < FLOOD  # one runs, one may wait, the others are refused
+    for handle in accepted:
+        response = ros.goal_result(handle, 120.0, "a flood result")
+        assert response.result.result.status == "ok"
     _, response = run_goal(ros, client, evaluate_goal("C", "after-flood",
                                                       parameters={"wheel_radius": 0.13}))
     assert response.result.result.status == "ok"

@@ -7,15 +7,19 @@ import os
 import sys
 import threading
 import time
+from collections import deque
 from collections.abc import Callable, Iterator
 from pathlib import Path
 
 import pytest
 import rclpy
 import yaml
+from rclpy.action import ActionClient
+from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
 from rclpy.context import Context
 from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor
 from rclpy.node import Node
+from rclpy.task import Future
 
 PYTHON = sys.executable
 
@@ -34,6 +38,11 @@ def wait_for(predicate: Callable[[], object], timeout: float, what: str) -> obje
 class RosHarness:
     """An rclpy node of the test process, spun by a background executor.
 
+    rclpy's action client files a goal's future only after the request is sent, without a
+    lock, so a response handled by an executor thread in between is dropped and the future
+    never completes. Action clients of the tests therefore live in :attr:`group` and send
+    from it (:meth:`in_group`), as the optimizer's dispatcher does.
+
     Args:
         domain_id: ROS domain to join.
     """
@@ -42,10 +51,50 @@ class RosHarness:
         self.context = Context()
         rclpy.init(context=self.context, domain_id=domain_id)
         self.node = Node("test_harness", context=self.context)
+        self.group = MutuallyExclusiveCallbackGroup()
+        self._calls: deque[tuple[Callable[[], object], Future]] = deque()
+        self._call_guard = self.node.create_guard_condition(self._run_calls,
+                                                            callback_group=self.group)
         self.executor = MultiThreadedExecutor(context=self.context)
         self.executor.add_node(self.node)
         self._thread = threading.Thread(target=self._spin, daemon=True)
         self._thread.start()
+
+    def _run_calls(self) -> None:
+        while self._calls:
+            call, future = self._calls.popleft()
+            try:
+                future.set_result(call())
+            except Exception as error:  # handed to the waiting test
+                future.set_exception(error)
+
+    def in_group(self, call: Callable[[], object], timeout: float = 10.0) -> object:
+        """Run ``call`` in an executor thread of :attr:`group`; return what it returned."""
+        future = Future()
+        self._calls.append((call, future))
+        self._call_guard.trigger()
+        return self.wait_future(future, timeout, "a call in the executor")
+
+    def action_client(self, action_type, name: str) -> ActionClient:
+        """An action client in :attr:`group`."""
+        return ActionClient(self.node, action_type, name, callback_group=self.group)
+
+    def send_goal(self, client: ActionClient, goal, timeout: float = 30.0, what: str = "",
+                  feedback_callback: Callable | None = None):
+        """Send a goal from :attr:`group`; return its goal handle once answered."""
+        future = self.in_group(lambda: client.send_goal_async(
+            goal, feedback_callback=feedback_callback))
+        return self.wait_future(future, timeout, what or "the goal response")
+
+    def goal_result(self, handle, timeout: float = 120.0, what: str = ""):
+        """Ask for an accepted goal's result from :attr:`group`; return the response."""
+        future = self.in_group(handle.get_result_async)
+        return self.wait_future(future, timeout, what or "the goal result")
+
+    def cancel_goal(self, handle, timeout: float = 30.0, what: str = ""):
+        """Cancel a goal from :attr:`group`; return the cancel response."""
+        future = self.in_group(handle.cancel_goal_async)
+        return self.wait_future(future, timeout, what or "the cancel response")
 
     def _spin(self) -> None:
         with contextlib.suppress(ExternalShutdownException):
@@ -115,9 +164,45 @@ def evaluate_goal(scenario: str, design_id: str = "nominal", concept: str = "exo
                          scenario=scenario, telemetry=telemetry)
 
 
+PROBE_SCENARIO = "__probe__"
+"""A scenario no sim node serves: a goal for it gets an error result at once."""
+PROBE_WAIT_S = 3.0
+"""Seconds to wait for the answer to one probe goal before sending another."""
+
+
+def connect_evaluate_client(ros: RosHarness, action_name: str, process=None,
+                            timeout: float = 60.0):
+    """An Evaluate action client whose goals are known to reach the server.
+
+    ``wait_for_server`` only says that this side discovered the server; until the server
+    has discovered this client too, Fast DDS drops the goal requests (the dispatcher
+    retries them, a test's single goal would just time out). Probe goals for a scenario the
+    node does not serve are sent until one is answered; each ends at once with an error.
+    """
+    from rot_interfaces.action import Evaluate
+
+    client = ros.action_client(Evaluate, action_name)
+    deadline = time.monotonic() + timeout
+    if not client.wait_for_server(timeout_sec=timeout):
+        pytest.fail(f"no action server {action_name}; log:\n"
+                    f"{log_text(getattr(process, 'log_path', None))}")
+    while time.monotonic() < deadline:
+        future = ros.in_group(lambda: client.send_goal_async(
+            evaluate_goal(PROBE_SCENARIO, "probe")))
+        answer_by = min(time.monotonic() + PROBE_WAIT_S, deadline)
+        while not future.done() and time.monotonic() < answer_by:
+            time.sleep(0.02)
+        if future.done():
+            handle = future.result()
+            if handle.accepted:
+                ros.goal_result(handle, 30.0, "the probe's result")
+            return client
+    pytest.fail(f"{action_name} never answered a goal")
+
+
 def run_goal(ros: RosHarness, client, goal, timeout: float = 120.0):
     """Send a goal and wait for its result; return (accepted goal handle, result response)."""
-    handle = ros.wait_future(client.send_goal_async(goal), 30.0, "the goal response")
+    handle = ros.send_goal(client, goal)
     assert handle.accepted, "the goal was rejected"
-    response = ros.wait_future(handle.get_result_async(), timeout, "the goal result")
+    response = ros.goal_result(handle, timeout)
     return handle, response

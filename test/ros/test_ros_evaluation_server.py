@@ -5,7 +5,6 @@ from __future__ import annotations
 import threading
 import time
 
-from rclpy.action import ActionClient
 from rclpy.node import Node
 from ros_helpers import evaluate_goal
 
@@ -42,11 +41,11 @@ def test_heartbeat_stops_while_an_evaluation_hangs_and_resumes_after(ros) -> Non
         lambda msg: beats.append((time.monotonic(), msg.state))
         if msg.node_name == node.get_fully_qualified_name() else None,
         qos.latched())
-    client = ActionClient(ros.node, Evaluate, "/rot/test/hang/evaluate")
+    client = ros.action_client(Evaluate, "/rot/test/hang/evaluate")
     try:
         assert client.wait_for_server(timeout_sec=20.0)
         ros.wait_for(lambda: beats, 10.0, "the first heartbeat")
-        handle = ros.wait_future(client.send_goal_async(evaluate_goal("C")), 10.0, "the goal")
+        handle = ros.send_goal(client, evaluate_goal("C"), 10.0)
         assert handle.accepted
         ros.wait_for(lambda: any(state == "busy" for _, state in beats), 5.0, "busy")
         # a long hang: after the stall timeout nothing more is heard of the worker
@@ -57,7 +56,7 @@ def test_heartbeat_stops_while_an_evaluation_hangs_and_resumes_after(ros) -> Non
         assert time.monotonic() - last > 1.0
         # once it moves again, the worker is heard again and the result comes
         release.set()
-        response = ros.wait_future(handle.get_result_async(), 60.0, "the result")
+        response = ros.goal_result(handle, 60.0)
         assert response.result.result.status == "ok"
         assert moving.is_set()
         ros.wait_for(lambda: beats[-1][0] > last + 0.5 and beats[-1][1] == "idle", 10.0,

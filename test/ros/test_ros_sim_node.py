@@ -16,12 +16,10 @@ import pytest
 import yaml
 from action_msgs.msg import GoalStatus
 from nav_msgs.msg import Odometry
-from rclpy.action import ActionClient
-from ros_helpers import evaluate_goal, log_text, run_goal
+from ros_helpers import connect_evaluate_client, evaluate_goal, run_goal
 from std_msgs.msg import String
 from visualization_msgs.msg import MarkerArray
 
-from rot_interfaces.action import Evaluate
 from rot_interfaces.msg import WorkerStatus
 from rot_ros.ros import names, qos
 from rot_ros.ros.processes import node_command
@@ -37,9 +35,7 @@ def sim(processes, ros):
     """A sim node process for scenario C, and an action client to it."""
     process = processes.start("sim_C_w0", node_command("rot_ros.sim_node", {
         "scenario": SCENARIO, "worker": 0, "telemetry_rate_hz": 10.0}))
-    client = ActionClient(ros.node, Evaluate, ACTION)
-    if not client.wait_for_server(timeout_sec=30.0):
-        pytest.fail(f"no action server; log:\n{log_text(process.log_path)}")
+    client = connect_evaluate_client(ros, ACTION, process)
     yield process, client
     client.destroy()
 
@@ -103,29 +99,25 @@ def test_one_goal_runs_one_waits_and_both_cancel(ros, processes, tmp_path) -> No
     path.write_text(yaml.safe_dump(long_drive))
     long_sim = processes.start("sim_LONG_w0", node_command("rot_ros.sim_node", {
         "scenario": str(path), "worker": 0}))
-    client = ActionClient(ros.node, Evaluate, names.evaluate_action("LONG", 0))
-    assert client.wait_for_server(timeout_sec=60.0)
+    client = connect_evaluate_client(ros, names.evaluate_action("LONG", 0), long_sim)
     feedback, waiting_feedback = [], []
-    first = ros.wait_future(client.send_goal_async(evaluate_goal("LONG", "long"),
-                                                   feedback_callback=feedback.append),
-                            30.0, "the first goal")
+    first = ros.send_goal(client, evaluate_goal("LONG", "long"), what="the first goal",
+                          feedback_callback=feedback.append)
     assert first.accepted
     # the next job, sent in advance, waits its turn; a third one is refused
-    second = ros.wait_future(client.send_goal_async(
-        evaluate_goal("LONG", "next"), feedback_callback=waiting_feedback.append), 30.0,
-        "the second goal")
+    second = ros.send_goal(client, evaluate_goal("LONG", "next"), what="the second goal",
+                           feedback_callback=waiting_feedback.append)
     assert second.accepted
-    third = ros.wait_future(client.send_goal_async(evaluate_goal("LONG", "extra")), 30.0,
-                            "the third goal")
+    third = ros.send_goal(client, evaluate_goal("LONG", "extra"), what="the third goal")
     assert not third.accepted
     ros.wait_for(lambda: feedback, 30.0, "feedback")
     progress = feedback[-1].feedback
     assert 0.0 < progress.progress <= 1.0 and progress.sim_time > 0.0
     # a waiting goal cancelled never starts; the running one stops at its next sample
-    ros.wait_future(second.cancel_goal_async(), 30.0, "the waiting goal's cancel response")
-    ros.wait_future(first.cancel_goal_async(), 30.0, "the cancel response")
+    ros.cancel_goal(second, what="the waiting goal's cancel response")
+    ros.cancel_goal(first)
     for handle in (first, second):
-        response = ros.wait_future(handle.get_result_async(), 60.0, "a cancelled result")
+        response = ros.goal_result(handle, 60.0, "a cancelled result")
         assert response.status == GoalStatus.STATUS_CANCELED
         assert response.result.result.message == "cancelled"
     assert not waiting_feedback
@@ -226,10 +218,9 @@ def test_goals_from_several_threads_never_crash_the_node(ros, sim) -> None:
     outcomes = []
 
     def send() -> None:
-        handle = ros.wait_future(client.send_goal_async(evaluate_goal(SCENARIO, "burst")),
-                                 30.0, "a burst goal")
+        handle = ros.send_goal(client, evaluate_goal(SCENARIO, "burst"), what="a burst goal")
         if handle.accepted:
-            outcomes.append(ros.wait_future(handle.get_result_async(), 60.0, "a burst result"))
+            outcomes.append(ros.goal_result(handle, 60.0, "a burst result"))
 
     threads = [threading.Thread(target=send) for _ in range(4)]
     for thread in threads:
