@@ -20,6 +20,7 @@ Run ``python benchmarks/bench_graph.py`` for a short report, ``--json`` for one 
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import os
 import statistics
@@ -28,6 +29,8 @@ import sys
 import tempfile
 import threading
 import time
+from collections import deque
+from collections.abc import Callable
 from pathlib import Path
 
 import yaml
@@ -38,6 +41,7 @@ import rclpy
 from geometry_msgs.msg import WrenchStamped
 from nav_msgs.msg import Odometry
 from rclpy.action import ActionClient
+from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
 from rclpy.context import Context
 from rclpy.executors import MultiThreadedExecutor
 from rclpy.node import Node
@@ -61,6 +65,35 @@ OVERHEAD_TARGET = 0.05
 EFFICIENCY_TARGET = 0.9
 REFERENCE_TARGET_S = 20 * 60.0
 ROOT = Path(__file__).resolve().parents[1]
+
+
+class _InGroup:
+    """Runs calls in one callback group of the executor, the action client's.
+
+    rclpy's action client files a request's future after sending it, without a lock: a
+    response handled by an executor thread in between is dropped. Sending from the client's
+    own (mutually exclusive) group closes that gap.
+    """
+
+    def __init__(self, node: Node) -> None:
+        self.group = MutuallyExclusiveCallbackGroup()
+        self._calls: deque[tuple[Callable[[], object], list, threading.Event]] = deque()
+        self._guard = node.create_guard_condition(self._run, callback_group=self.group)
+
+    def _run(self) -> None:
+        while self._calls:
+            call, returned, done = self._calls.popleft()
+            returned.append(call())
+            done.set()
+
+    def __call__(self, call: Callable[[], object]):
+        returned: list = []
+        done = threading.Event()
+        self._calls.append((call, returned, done))
+        self._guard.trigger()
+        if not done.wait(10.0):
+            raise TimeoutError("the executor did not run the call")
+        return returned[0]
 
 
 def _wait(future, timeout: float):
@@ -108,16 +141,26 @@ def measure_overhead(scenario: str, repeats: int, domain_id: int) -> dict[str, o
         executor.add_node(node)
         thread = threading.Thread(target=executor.spin, daemon=True)
         thread.start()
-        client = ActionClient(node, Evaluate, names.evaluate_action(scenario, 0))
+        in_group = _InGroup(node)
+        client = ActionClient(node, Evaluate, names.evaluate_action(scenario, 0),
+                              callback_group=in_group.group)
         if not client.wait_for_server(timeout_sec=60.0):
             raise TimeoutError("the sim node did not start")
+        # until the node has discovered this client too, its goal requests are dropped: a
+        # probe (a scenario the node does not serve: an error result at once) is repeated
+        # until one is answered
+        probe = Evaluate.Goal(design=design, scenario="__probe__")
+        for _ in range(20):
+            with contextlib.suppress(TimeoutError):
+                _wait(in_group(lambda: client.send_goal_async(probe)), 3.0)
+                break
 
         def round_trips(goal: Evaluate.Goal) -> tuple[list[float], list[float], list[float]]:
             trips, served, local = [], [], []
             for number in range(repeats + 1):  # the first round trip warms the node up
                 started = time.perf_counter()
-                handle = _wait(client.send_goal_async(goal), 60.0)
-                response = _wait(handle.get_result_async(), 600.0)
+                handle = _wait(in_group(lambda: client.send_goal_async(goal)), 60.0)
+                response = _wait(in_group(handle.get_result_async), 600.0)
                 if number:
                     trips.append(time.perf_counter() - started)
                     served.append(response.result.result.wall_time)
@@ -131,7 +174,8 @@ def measure_overhead(scenario: str, repeats: int, domain_id: int) -> dict[str, o
             for number in range(count):
                 if number >= 2:
                     _wait(results[number - 2], 600.0)
-                results.append(_wait(client.send_goal_async(goal), 60.0).get_result_async())
+                handle = _wait(in_group(lambda: client.send_goal_async(goal)), 60.0)
+                results.append(in_group(handle.get_result_async))
             for result in results[-2:]:
                 _wait(result, 600.0)
             return (time.perf_counter() - started) / count
@@ -147,10 +191,10 @@ def measure_overhead(scenario: str, repeats: int, domain_id: int) -> dict[str, o
         subscriptions = _subscribe_telemetry(node, names.sim_namespace(scenario, 0))
         time.sleep(1.0)  # discovery of the new subscriptions
         busy_trips, busy_served, busy_local = round_trips(watched)
+        executor.shutdown(timeout_sec=2.0)  # first: no callback may run on what is destroyed
         for subscription in subscriptions:
             node.destroy_subscription(subscription)
         client.destroy()
-        executor.shutdown(timeout_sec=2.0)
         node.destroy_node()
     context.try_shutdown()
 
