@@ -86,21 +86,28 @@ def _transform_msg(transform: Transform, stamp) -> TransformStamped:
     return msg
 
 
-def _force_arrows(points: np.ndarray, forces: np.ndarray, stamp) -> MarkerArray:
-    """One arrow per wheel, from its contact point along its ground force."""
+def _force_arrows(count: int) -> MarkerArray:
+    """One arrow per wheel (its two points are set by :func:`_aim_arrows`)."""
     markers = []
-    for index, (point, force) in enumerate(zip(points, forces, strict=True)):
+    for index in range(count):
         marker = Marker(ns="contact_forces", id=index, type=Marker.ARROW, action=Marker.ADD)
-        marker.header.stamp = stamp
         marker.header.frame_id = WORLD_FRAME
         marker.pose.orientation.w = 1.0
         marker.scale.x, marker.scale.y, marker.scale.z = 0.02, 0.04, 0.05
         marker.color.r, marker.color.g, marker.color.b, marker.color.a = FORCE_COLOR
-        end = point + FORCE_ARROW_SCALE * force
-        marker.points = [Point(x=float(point[0]), y=float(point[1]), z=float(point[2])),
-                         Point(x=float(end[0]), y=float(end[1]), z=float(end[2]))]
+        marker.points = [Point(), Point()]
         markers.append(marker)
     return MarkerArray(markers=markers)
+
+
+def _aim_arrows(arrows: MarkerArray, points: np.ndarray, forces: np.ndarray, stamp) -> None:
+    """Each wheel's arrow from its contact point along its ground force."""
+    ends = points + FORCE_ARROW_SCALE * forces
+    for marker, point, end in zip(arrows.markers, points, ends, strict=True):
+        marker.header.stamp = stamp
+        start, tip = marker.points
+        _set_vector(start, point)
+        _set_vector(tip, end)
 
 
 def _listened(publisher: Publisher) -> bool:
@@ -114,6 +121,38 @@ def _set_vector(target, values: np.ndarray) -> None:
 def _set_quaternion(target, values: np.ndarray) -> None:
     target.x, target.y, target.z, target.w = (float(values[0]), float(values[1]),
                                               float(values[2]), float(values[3]))
+
+
+class _SampleMessages:
+    """The messages of one run's samples, built once and refilled for every sample.
+
+    Building rclpy messages field by field from their classes cost more than publishing
+    them; the frame ids, joint names and arrow styles are the same for the whole run.
+    """
+
+    def __init__(self, frames: FrameTree, wheels: list[str]) -> None:
+        self.odom = Odometry(child_frame_id=frames.root)
+        self.odom.header.frame_id = WORLD_FRAME
+        self.imu = Imu()
+        self.imu.header.frame_id = frames.root
+        self.joints = JointState(name=frames.moving_joint_names)
+        self.wrenches = [WrenchStamped() for _ in wheels]
+        for wrench in self.wrenches:
+            wrench.header.frame_id = WORLD_FRAME
+        self.arrows = _force_arrows(len(wheels))
+        zeros = np.zeros(len(frames.joints))
+        base = Transform(WORLD_FRAME, frames.root, np.zeros(3), np.array([0.0, 0.0, 0.0, 1.0]))
+        self.tf = TFMessage(transforms=[
+            _transform_msg(t, time_msg(0.0))
+            for t in [base, *frames.joint_transforms(zeros, moving=True)]])
+
+    def fill_tf(self, transforms: list[Transform], stamp) -> TFMessage:
+        """The TF message of one sample (transforms in the order of the first)."""
+        for msg, transform in zip(self.tf.transforms, transforms, strict=True):
+            msg.header.stamp = stamp
+            _set_vector(msg.transform.translation, transform.translation)
+            _set_quaternion(msg.transform.rotation, transform.rotation)
+        return self.tf
 
 
 class RoverTelemetry:
@@ -156,6 +195,7 @@ class RoverTelemetry:
                                          qos.telemetry(TELEMETRY_DEPTH))
             for wheel in WHEEL_ORDER}
         self._frames: FrameTree | None = None
+        self._messages: _SampleMessages | None = None
         self._wheels: list[str] = []
         self._widths: list[float] = []
         self._origin = 0.0
@@ -224,6 +264,7 @@ class RoverTelemetry:
         """
         self._frames = FrameTree(model.urdf)
         self._wheels = [w.name for w in model.wheels]
+        self._messages = _SampleMessages(self._frames, self._wheels)
         self._widths = [w.width for w in model.wheels]
         self._origin = origin_time
         self._next_due = 0.0
@@ -284,17 +325,16 @@ class RoverTelemetry:
     def publish(self, sample: Sample, grid: SoilGrid | None = None,
                 relief: Relief | None = None) -> None:
         """Publish the messages of one sample now (no decimation)."""
-        frames = self._frames
-        assert frames is not None
+        frames, messages = self._frames, self._messages
+        assert frames is not None and messages is not None
         stamp = time_msg(self._origin + sample.time)
         position, orientation = frames.root_pose(sample.base_position, sample.base_orientation)
         to_body = quaternion_conjugate(orientation)
 
-        # a message nobody listens to is not built: telemetry costs nothing unwatched
+        # a message nobody listens to is not filled: telemetry costs nothing unwatched
         if _listened(self._odom):
-            odom = Odometry(child_frame_id=frames.root)
+            odom = messages.odom
             odom.header.stamp = stamp
-            odom.header.frame_id = WORLD_FRAME
             _set_vector(odom.pose.pose.position, position)
             _set_quaternion(odom.pose.pose.orientation, orientation)
             _set_vector(odom.twist.twist.linear,
@@ -304,9 +344,8 @@ class RoverTelemetry:
             self._odom.publish(odom)
 
         if _listened(self._imu):
-            imu = Imu()
+            imu = messages.imu
             imu.header.stamp = stamp
-            imu.header.frame_id = frames.root
             _set_quaternion(imu.orientation, orientation)
             _set_vector(imu.angular_velocity,
                         rotate_vector(to_body, sample.base_angular_velocity))
@@ -316,30 +355,27 @@ class RoverTelemetry:
             self._imu.publish(imu)
 
         if _listened(self._joints):
-            joints = JointState(name=frames.moving_joint_names,
-                                position=frames.moving_positions(
-                                    sample.joint_positions).tolist())
+            joints = messages.joints
             joints.header.stamp = stamp
+            joints.position = frames.moving_positions(sample.joint_positions).tolist()
             self._joints.publish(joints)
 
-        for name, force in zip(self._wheels, sample.wheel_forces, strict=True):
+        for name, wrench, force in zip(self._wheels, messages.wrenches, sample.wheel_forces,
+                                       strict=True):
             publisher = self._wheel_publishers[name]
             if _listened(publisher):
-                wrench = WrenchStamped()
                 wrench.header.stamp = stamp
-                wrench.header.frame_id = WORLD_FRAME
                 _set_vector(wrench.wrench.force, force)
                 publisher.publish(wrench)
 
         if _listened(self._forces):
-            self._forces.publish(_force_arrows(sample.contact_points, sample.wheel_forces,
-                                               stamp))
+            _aim_arrows(messages.arrows, sample.contact_points, sample.wheel_forces, stamp)
+            self._forces.publish(messages.arrows)
 
         if _listened(self._tf):
             base = Transform(WORLD_FRAME, frames.root, position, orientation)
             transforms = [base, *frames.joint_transforms(sample.joint_positions, moving=True)]
-            self._tf.publish(TFMessage(transforms=[_transform_msg(t, stamp)
-                                                   for t in transforms]))
+            self._tf.publish(messages.fill_tf(transforms, stamp))
 
         if sample.time - self._last_ruts < max(self.period, RUTS_PERIOD) - 1e-9:
             return
