@@ -64,12 +64,16 @@ def terrain_marker(relief: Relief, frame_id: str, stamp: Time, *, soft: bool) ->
         soft: Deformable ground (sand colour) rather than rigid (rock grey).
 
     Returns:
-        A ``TRIANGLE_LIST`` marker, namespace ``terrain``.
+        A ``TRIANGLE_LIST`` marker, namespace ``terrain``. Its points are relative to the
+        relief's origin, which is the marker's pose: the same heights at another origin
+        (a design's own placement of the scenario) are the same points in another pose.
     """
-    mesh = coarsened(relief).to_trimesh()
+    local = Relief(relief.heights, relief.cell)
+    mesh = coarsened(local).to_trimesh()
     marker = Marker(ns="terrain", id=0, type=Marker.TRIANGLE_LIST, action=Marker.ADD)
     marker.header.frame_id = frame_id
     marker.header.stamp = stamp
+    marker.pose.position.x, marker.pose.position.y = relief.origin
     marker.pose.orientation.w = 1.0
     marker.scale.x = marker.scale.y = marker.scale.z = 1.0
     marker.color = TERRAIN_SOFT if soft else TERRAIN_RIGID

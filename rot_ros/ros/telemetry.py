@@ -204,9 +204,10 @@ class RoverTelemetry:
         self._previous: Sample | None = None
         self._acceleration = np.zeros(3)
         self._tracks: list[list[np.ndarray]] = []
-        # the last terrain built, by the relief it shows: a scenario's terrain is mostly the
-        # same for every design, and its mesh takes tens of milliseconds to build
-        self._terrain_of: tuple[bytes, float, tuple[float, ...], bool] | None = None
+        # the last terrain built, by the heights it shows: a scenario's heights are mostly
+        # the same for every design (placed at the design's own origin, the marker's pose),
+        # and the mesh takes up to a hundred milliseconds to build
+        self._terrain_of: tuple[bytes, float, bool] | None = None
         self._terrain_marker: Marker | None = None
 
     def _topic(self, name: str) -> str:
@@ -281,11 +282,13 @@ class RoverTelemetry:
             _transform_msg(t, stamp) for t in self._frames.joint_transforms(zeros, moving=False)]))
         self._ruts.publish(MarkerArray(markers=[delete_all(WORLD_FRAME, stamp, "ruts")]))
         if relief is not None:
-            shown = (relief.heights.tobytes(), relief.cell, tuple(relief.origin), soft)
+            shown = (relief.heights.tobytes(), relief.cell, soft)
             if self._terrain_marker is None or shown != self._terrain_of:
                 self._terrain_marker = terrain_marker(relief, WORLD_FRAME, stamp, soft=soft)
                 self._terrain_of = shown
             self._terrain_marker.header.stamp = stamp
+            position = self._terrain_marker.pose.position
+            position.x, position.y = relief.origin
             self._terrain.publish(MarkerArray(markers=[self._terrain_marker]))
 
     def observe(self, sample: Sample, grid: SoilGrid | None = None,

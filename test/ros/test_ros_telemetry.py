@@ -175,7 +175,9 @@ def test_terrain_marker_covers_the_relief(run) -> None:
     marker = run["received"]["terrain"][-1].markers[0]
     relief = run["relief"]
     assert marker.type == Marker.TRIANGLE_LIST and marker.header.frame_id == "odom"
-    points = np.array([[p.x, p.y, p.z] for p in marker.points])
+    origin = marker.pose.position
+    assert (origin.x, origin.y, origin.z) == (*relief.origin, 0.0)
+    points = np.array([[p.x + origin.x, p.y + origin.y, p.z] for p in marker.points])
     assert len(points) % 3 == 0
     xmin, xmax, ymin, ymax = relief.extent
     assert points[:, 0].min() == pytest.approx(xmin) and points[:, 0].max() == pytest.approx(xmax)
@@ -192,13 +194,17 @@ def test_terrain_is_rebuilt_only_when_the_relief_changes(ros) -> None:
     ros.wait_for(telemetry.wants_terrain, 10.0, "the terrain subscriber")
     model = get_concept("exomars").build({})
     flat = Relief(np.zeros((11, 21)), 0.1)
+    moved = Relief(np.zeros((11, 21)), 0.1, (0.4, -0.3))  # the same heights elsewhere
     raised = Relief(np.full((11, 21), 0.05), 0.1)
-    for origin_time, relief in ((10.0, flat), (20.0, flat), (30.0, raised), (40.0, flat)):
+    shown = ((10.0, flat), (20.0, moved), (30.0, raised), (40.0, flat))
+    for origin_time, relief in shown:
         telemetry.begin(model, relief, soft=True, origin_time=origin_time)
     ros.wait_for(lambda: len(received) == 4, 10.0, "four terrain messages")
     ros.node.destroy_subscription(subscription)
     markers = [msg.markers[0] for msg in received]
     assert [time_seconds(m.header.stamp) for m in markers] == [10.0, 20.0, 30.0, 40.0]
+    assert [(m.pose.position.x, m.pose.position.y) for m in markers] == \
+        [relief.origin for _, relief in shown]
     tops = [max(p.z for p in m.points) for m in markers]
     assert tops == pytest.approx([0.0, 0.0, 0.05, 0.0])
     assert markers[1].points == markers[0].points == markers[3].points
