@@ -17,9 +17,10 @@ run), writes ``checkpoint.json`` after each generation and
 
 Telemetry (parameter ``telemetry``): ``none``; ``nominal+best`` (default), the nominal's
 jobs ask the sim nodes for telemetry and, after the last generation, the selected optimum
-(:func:`rot_ros.optimize.selection.selected_optimum`) is simulated once more in every
-scenario with telemetry, its results going to ``/rot/replays`` (not counted; only when a
-recorder, or another subscriber of ``/rot/replays``, is on the graph); ``all``,
+(:func:`rot_ros.optimize.selection.selected_optimum`) is replayed in every scenario with
+telemetry (a worker that still keeps its run publishes that, else it simulates it again),
+its results going to ``/rot/replays`` (not counted; only when a recorder, or another
+subscriber of ``/rot/replays``, is on the graph); ``all``,
 every job asks for telemetry. With ``record:=true`` (a recorder was started with the
 run) the node waits for the recorder before the nominal, so that nothing is published
 before it listens.
@@ -309,10 +310,11 @@ class OptimizerNode(Node):
             time.sleep(0.1)
 
     def _replay_optimum(self, optimization: Optimization) -> None:
-        """Simulate the selected optimum again in every scenario, with telemetry.
+        """Replay the selected optimum in every scenario, with telemetry.
 
-        The results go to ``/rot/replays``; evaluations are deterministic, so a replay
-        whose objectives differ from the counted result is reported.
+        The results go to ``/rot/replays``. A worker that keeps the run publishes it; one
+        that no longer does simulates it again, and as evaluations are deterministic, a
+        replay whose objectives differ from the counted result is reported.
         """
         chosen = selected_optimum(optimization)
         if chosen is None:

@@ -49,9 +49,12 @@ from rot_ros.rovers import Constraints, RoverModel, check_constraints, get_conce
 from rot_ros.scenario.loader import load_scenario
 from rot_ros.scenario.model import Scenario
 from rot_ros.sim.evaluate import default_components
+from rot_ros.sim.retained import RetainedRuns
 
 NODE_NAME = "sim_node"
 MODES = ("evaluate", "drive")
+RETAINED_RUNS_MB = 32.0
+"""Default megabytes of kept runs (a run is 0.1-0.5 MB: the last hundred or more)."""
 
 
 @dataclass(frozen=True)
@@ -68,6 +71,7 @@ class SimNodeSettings:
         stall_timeout_s: Seconds a running evaluation may make no progress before the
             heartbeat is withheld (evaluate mode).
         recorded: A recorder records the graph: telemetry goals wait for it.
+        retained_runs_mb: Megabytes of recent runs kept for replays (evaluate mode; 0 none).
         rover: Concept of the driven design (drive mode).
         design: Parameters of the driven design (drive mode; missing = nominal).
         real_time_factor: Simulated seconds per wall second (drive mode).
@@ -83,6 +87,7 @@ class SimNodeSettings:
     heartbeat_period_s: float
     stall_timeout_s: float
     recorded: bool
+    retained_runs_mb: float
     rover: str
     design: dict[str, float]
     real_time_factor: float
@@ -135,6 +140,10 @@ def declare_settings(node: Node) -> SimNodeSettings:
     recorded = declare_bool(node, "recorded", False,
                             "a recorder records this graph: a telemetry goal waits for it "
                             "(up to 10 s) even before this node has discovered it")
+    retained = declare_float(node, "retained_runs_mb", RETAINED_RUNS_MB,
+                             "megabytes of recent runs kept in memory: a telemetry goal for "
+                             "a design simulated already publishes the kept run (0: none)",
+                             high=100_000.0)
     stall = declare_float(node, "stall_timeout_s", STALL_TIMEOUT_S,
                           "seconds a running evaluation may go without progress before the "
                           "heartbeat is withheld (the worker then counts as hung)",
@@ -156,7 +165,7 @@ def declare_settings(node: Node) -> SimNodeSettings:
     return SimNodeSettings(
         scenario=load_scenario(scenario), worker=worker, mode=mode, telemetry_rate_hz=rate,
         constraints=parse_constraints(constraints), heartbeat_period_s=heartbeat,
-        stall_timeout_s=stall, recorded=recorded, rover=rover,
+        stall_timeout_s=stall, recorded=recorded, retained_runs_mb=retained, rover=rover,
         design=dict(parameters_mapping(names, values)), real_time_factor=real_time,
         cmd_vel_timeout_s=timeout, parent_pid=parent)
 
@@ -199,7 +208,8 @@ class SimNode(Node):
             self.server = EvaluationServer(
                 self, settings.scenario, settings.worker, constraints=settings.constraints,
                 telemetry=telemetry, heartbeat_period=settings.heartbeat_period_s,
-                stall_timeout=settings.stall_timeout_s, recorded=settings.recorded)
+                stall_timeout=settings.stall_timeout_s, recorded=settings.recorded,
+                retained=RetainedRuns(round(settings.retained_runs_mb * 1e6)))
         watch_parent(self, settings.parent_pid, self._finish)
         self.get_logger().info(
             f"{settings.mode} mode, scenario {settings.scenario.id} "

@@ -22,10 +22,16 @@ Telemetry is published for the goals that ask for it (``telemetry`` field) while
 listens; when a recorder is on the graph, such a goal waits (at most
 :data:`RECORDER_WAIT` seconds) until it listens to every telemetry topic, the wheel force
 topics of a new rover included.
+
+The server keeps its recent runs in memory (:class:`~rot_ros.sim.retained.RetainedRuns`):
+a telemetry goal for a design it has simulated already publishes the kept samples and
+returns the kept result instead of simulating again (the replay of the selected optimum
+at the end of a study).
 """
 
 from __future__ import annotations
 
+import dataclasses
 import threading
 import time
 import traceback
@@ -48,6 +54,7 @@ from rot_ros.rovers import Constraints, RoverModel, get_concept
 from rot_ros.scenario.model import Scenario, TerrainType
 from rot_ros.sim.evaluate import default_components, evaluate
 from rot_ros.sim.result import EvaluationResult, Status
+from rot_ros.sim.retained import KeptRun, RetainedRuns, run_key
 from rot_ros.sim.trace import Sample
 from rot_ros.sim.world import build_relief
 
@@ -89,18 +96,22 @@ class EvaluationServer:
         recorded: A recorder records the graph: a telemetry goal waits for it to listen
             even when this node has not discovered it yet (a node started just now).
         evaluator: The evaluation function (:func:`rot_ros.sim.evaluate.evaluate`).
+        retained: Runs kept for replays (None: none).
     """
 
     def __init__(self, node: Node, scenario: Scenario, worker: int, *,
                  constraints: Constraints | None, telemetry: RoverTelemetry | None,
                  heartbeat_period: float, stall_timeout: float = STALL_TIMEOUT_S,
-                 recorded: bool = False, evaluator: Evaluator = evaluate) -> None:
+                 recorded: bool = False, evaluator: Evaluator = evaluate,
+                 retained: RetainedRuns | None = None) -> None:
         self.node = node
         self.scenario = scenario
         self.worker = worker
         self.constraints = constraints
         self.telemetry = telemetry
         self.evaluator = evaluator
+        self.retained = retained if retained is not None else RetainedRuns(0)
+        self.replayed = 0  # telemetry goals served from a kept run
         self.action_name = f"{node.get_namespace().rstrip('/')}/evaluate"
         self._lock = threading.Lock()
         self._held = 0  # goals accepted and not finished
@@ -237,6 +248,8 @@ class EvaluationServer:
         except RotError as error:
             return EvaluationResult(scenario=self.scenario.id, status=Status.ERROR,
                                     message=str(error))
+        key = run_key(design.concept, design.parameters)
+        kept = self.retained.get(key) if request.telemetry else None
         observer = self._observer(goal_handle, self._telemetry_for(request, design))
         self._progress = time.monotonic()  # waiting for a recorder is not a hang
 
@@ -244,9 +257,33 @@ class EvaluationServer:
             self._progress = time.monotonic()
             return goal_handle.is_cancel_requested or self._stopping.is_set()
 
-        return self.evaluator(design.concept, design.parameters, self.scenario,
-                              constraints=self.constraints, observer=observer,
-                              should_stop=should_stop)
+        if kept is not None:
+            return self._replay(kept, observer, should_stop)
+        samples: list[Sample] = []
+
+        def observe(sample: Sample) -> None:
+            samples.append(sample)
+            observer(sample)
+
+        result = self.evaluator(design.concept, design.parameters, self.scenario,
+                                constraints=self.constraints,
+                                observer=observe if self.retained.enabled else observer,
+                                should_stop=should_stop)
+        if result.status is Status.OK:
+            self.retained.keep(key, result, samples)
+        return result
+
+    def _replay(self, kept: KeptRun, observer: Callable[[Sample], None],
+                should_stop: Callable[[], bool]) -> EvaluationResult:
+        """The kept run again: its samples to the observer, its result."""
+        started = time.perf_counter()
+        for sample in kept.samples():
+            observer(sample)
+            if should_stop():
+                return EvaluationResult(scenario=self.scenario.id, status=Status.ERROR,
+                                        message=CANCELLED)
+        self.replayed += 1
+        return dataclasses.replace(kept.result, wall_time_s=time.perf_counter() - started)
 
     def _telemetry_for(self, request: Evaluate.Goal, design: DesignSpec
                        ) -> tuple[RoverTelemetry, RoverModel] | None:

@@ -1,20 +1,24 @@
-"""The evaluation server's heartbeat tells a hung evaluation from a long one."""
+"""The evaluation server in process: its heartbeat tells a hung evaluation from a long one,
+and it publishes a kept run instead of simulating a design again."""
 
 from __future__ import annotations
 
 import threading
 import time
 
+from nav_msgs.msg import Odometry
 from rclpy.node import Node
-from ros_helpers import evaluate_goal
+from ros_helpers import connect_evaluate_client, evaluate_goal, run_goal
 
 from rot_interfaces.action import Evaluate
 from rot_interfaces.msg import WorkerStatus
 from rot_ros.ros import names, qos
 from rot_ros.ros.evaluation_server import EvaluationServer
+from rot_ros.ros.telemetry import RoverTelemetry
 from rot_ros.scenario.loader import load_scenario
 from rot_ros.sim.evaluate import evaluate
 from rot_ros.sim.result import EvaluationResult
+from rot_ros.sim.retained import RetainedRuns
 
 HEARTBEAT = 0.1
 STALL = 0.6
@@ -68,3 +72,66 @@ def test_heartbeat_stops_while_an_evaluation_hangs_and_resumes_after(ros) -> Non
         ros.executor.remove_node(node)
         server.close(timeout=5.0)
         node.destroy_node()
+
+
+def _serve_with_telemetry(ros, label: str, budget: int, evaluator):
+    """An in-process server of scenario C with telemetry at 10 Hz, and what it publishes."""
+    node = Node(f"{label}_worker", namespace=f"/rot/test/{label}", context=ros.context)
+    telemetry = RoverTelemetry(node, node.get_namespace(), 10.0)
+    server = EvaluationServer(node, load_scenario("C"), 0, constraints=None,
+                              telemetry=telemetry, heartbeat_period=1.0, evaluator=evaluator,
+                              retained=RetainedRuns(budget))
+    ros.executor.add_node(node)
+    odom: list[Odometry] = []
+    subscription = ros.node.create_subscription(Odometry, f"/rot/test/{label}/odom",
+                                                odom.append, qos.telemetry(1000))
+    client = connect_evaluate_client(ros, f"/rot/test/{label}/evaluate")
+    ros.wait_for(telemetry.watched, 10.0, "the odometry subscription")
+
+    def close() -> None:
+        client.destroy()
+        ros.node.destroy_subscription(subscription)
+        ros.executor.remove_node(node)
+        server.close(timeout=5.0)
+        node.destroy_node()
+
+    return server, client, odom, close
+
+
+def test_a_telemetry_goal_for_a_design_run_before_publishes_the_kept_run(ros) -> None:
+    simulated: list[dict[str, float]] = []
+
+    def counting(concept, parameters, *args, **kwargs) -> EvaluationResult:
+        simulated.append(dict(parameters))
+        return evaluate(concept, parameters, *args, **kwargs)
+
+    design = {"wheel_radius": 0.13, "vehicle_track": 0.95}
+    kept_server, client, replayed, close = _serve_with_telemetry(ros, "kept", 10**7, counting)
+    try:
+        _, plain = run_goal(ros, client, evaluate_goal("C", "d1", parameters=design))
+        assert len(simulated) == 1 and not replayed  # no telemetry asked for
+        _, again = run_goal(ros, client, evaluate_goal("C", "d1", parameters=design,
+                                                       telemetry=True))
+        assert len(simulated) == 1 and kept_server.replayed == 1
+        assert again.result.result.status == "ok"
+        assert list(again.result.result.objective_values) == \
+            list(plain.result.result.objective_values)
+        run_goal(ros, client, evaluate_goal("C", "d2", telemetry=True))
+        assert len(simulated) == 2 and kept_server.replayed == 1  # not kept: simulated
+        count = round(10.0 * plain.result.result.sim_time)  # telemetry at 10 Hz
+        ros.wait_for(lambda: len(replayed) >= 2 * count - 2, 10.0, "both runs' odometry")
+    finally:
+        close()
+
+    # the same design simulated afresh, with telemetry: the replay showed that very run
+    _, fresh_client, fresh, close = _serve_with_telemetry(ros, "fresh", 0, counting)
+    try:
+        run_goal(ros, fresh_client, evaluate_goal("C", "d1", parameters=design, telemetry=True))
+        assert len(simulated) == 3
+        ros.wait_for(lambda: len(fresh) >= count - 1, 10.0, "the fresh run's odometry")
+    finally:
+        close()
+    poses = [(m.pose.pose.position.x, m.pose.pose.position.z, m.twist.twist.linear.x)
+             for m in fresh]
+    assert [(m.pose.pose.position.x, m.pose.pose.position.z, m.twist.twist.linear.x)
+            for m in replayed[:len(fresh)]] == poses
