@@ -326,9 +326,13 @@ class OptimizerNode(Node):
         self.get_logger().info(f"replaying the selected optimum {design.design_id} with "
                                "telemetry")
         assert self.replay_dispatcher is not None
-        self.replay_dispatcher.submit(
-            Job(design, spec.id, self._timeout(spec.id), telemetry=True)
-            for spec in self.study.scenarios)
+        jobs = []
+        for spec in self.study.scenarios:
+            # on the worker that counted it: it keeps the run (while it is alive)
+            counted = self.dispatcher.result_of((design.design_id, spec.id))
+            jobs.append(Job(design, spec.id, self._timeout(spec.id), telemetry=True,
+                            worker=counted.worker if counted is not None else ""))
+        self.replay_dispatcher.submit(jobs)
         results = self.replay_dispatcher.wait_all(
             [(design.design_id, spec.id) for spec in self.study.scenarios], stop=self._stop)
         for (_, scenario), replay in results.items():

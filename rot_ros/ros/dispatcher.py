@@ -68,12 +68,15 @@ class Job:
         scenario: Scenario id (as the workers announce it).
         timeout: Seconds an attempt may take before it is given up.
         telemetry: Ask the worker to publish the run's telemetry.
+        worker: Node name of the worker to run it on while that worker is alive (it keeps
+            the run, e.g. for a replay); empty: any worker of the scenario.
     """
 
     design: DesignSpec
     scenario: str
     timeout: float
     telemetry: bool = False
+    worker: str = ""
 
     @property
     def key(self) -> JobKey:
@@ -231,6 +234,11 @@ class Dispatcher:
                     break
                 self._condition.wait(min(remaining, 0.2))
             return {k: self._results[k] for k in wanted if k in self._results}
+
+    def result_of(self, key: JobKey) -> WorkerResult | None:
+        """The counted result of a job, if it has one."""
+        with self._condition:
+            return self._results.get(key)
 
     def live_workers(self, scenario: str | None = None) -> list[Worker]:
         """Workers heard recently that are not stopping (of one scenario, or all)."""
@@ -392,6 +400,16 @@ class Dispatcher:
                                         message=f"{state.failures} attempts failed; last: "
                                                 f"{reason}")))
 
+    def _preferred(self, job: Job, now: float) -> Worker | None:
+        """The live worker a job asks for (it waits for it), or None (any will do)."""
+        if not job.worker:
+            return None
+        for worker in self.workers.values():
+            if (worker.node_name == job.worker and worker.scenario == job.scenario
+                    and self._alive(worker, now) and not worker.gone):
+                return worker
+        return None
+
     def _free_workers(self, scenario: str, now: float) -> list[Worker]:
         return [w for w in self.workers.values()
                 if w.scenario == scenario and not w.jobs and self._available(w, now)
@@ -417,6 +435,9 @@ class Dispatcher:
             if key in self._results:
                 continue
             free = self._free_workers(key[1], now)
+            preferred = self._preferred(self._jobs[key].job, now)
+            if preferred is not None:
+                free = [w for w in free if w is preferred]
             if not free:
                 waiting.append(key)
                 continue
@@ -425,7 +446,8 @@ class Dispatcher:
         self._pending = waiting
         # every worker of a scenario busy, and jobs enough for all of them: queue one each
         for scenario in dict.fromkeys(key[1] for key in self._pending):
-            keys = [key for key in self._pending if key[1] == scenario]
+            keys = [key for key in self._pending if key[1] == scenario
+                    and self._preferred(self._jobs[key].job, now) is None]
             workers = [w for w in self.workers.values()
                        if w.scenario == scenario and self._alive(w, now)]
             if len(keys) < len(workers):

@@ -11,6 +11,8 @@ from functools import partial
 from pathlib import Path
 
 import pytest
+from mcap.reader import make_reader
+from mcap_ros2.decoder import DecoderFactory
 from ros_helpers import log_text, wait_for, write_study
 
 from rot_interfaces.msg import WorkerStatus
@@ -113,6 +115,19 @@ def test_same_pareto_with_one_and_two_workers_and_in_process(small_study, tmp_pa
         summaries[workers] = json.loads((out / "summary.json").read_text())
     assert summaries[2]["workers"] == 6
     assert front(summaries[1]) == front(summaries[2])
+    # the optimum's replays ran where its counted evaluations did: those workers keep them
+    counted, replays = {}, []
+    with (tmp_path / "w2" / "run.mcap").open("rb") as stream:
+        reader = make_reader(stream, decoder_factories=[DecoderFactory()])
+        for _, channel, _, message in reader.iter_decoded_messages(
+                topics=["/rot/results", "/rot/replays"]):
+            if channel.topic == "/rot/results":
+                counted[(message.design_id, message.scenario)] = message.worker
+            else:
+                replays.append(message)
+    assert sorted(r.scenario for r in replays) == ["C", "D", "F"]
+    assert all(r.worker == counted[(r.design_id, r.scenario)] for r in replays)
+    assert len({r.worker for r in replays}) == 3
     study = load_study(small_study)
     local = run_study(study, partial(evaluate, constraints=Constraints.from_mapping(
         study.constraints)))
