@@ -53,8 +53,8 @@ from rot_ros.sim.retained import RetainedRuns
 
 NODE_NAME = "sim_node"
 MODES = ("evaluate", "drive")
-RETAINED_RUNS_MB = 32.0
-"""Default megabytes of kept runs (a run is 0.1-0.5 MB: the last hundred or more)."""
+RETAINED_RUNS_MB = 8.0
+"""Default megabytes of kept runs (a run of A-G is 0.1-0.3 MB: the last 30 to 80 runs)."""
 
 
 @dataclass(frozen=True)

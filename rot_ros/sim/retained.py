@@ -6,13 +6,14 @@ at the end of a study), it publishes the kept samples instead of running the sim
 again: evaluations are deterministic, so the kept run *is* the run the simulation would
 give, and the replay costs only its publishing.
 
-The samples of a run are stacked field by field into one array each (about 1 kB per
-sample instead of 3 kB as separate objects), and the oldest runs go first once the kept
-runs exceed a byte budget.
+The samples of a run are stacked into one array (about 1 kB per sample instead of 3 kB as
+separate objects), and the least recently used runs go first once the kept runs exceed a
+byte budget.
 """
 
 from __future__ import annotations
 
+import math
 from collections import OrderedDict
 from collections.abc import Iterator, Mapping
 from dataclasses import dataclass, fields
@@ -34,35 +35,48 @@ def run_key(concept: str, parameters: Mapping[str, float]) -> RunKey:
 
 @dataclass(frozen=True)
 class KeptRun:
-    """The samples of one run, stacked, and its result.
+    """The samples of one run in one array, and its result.
 
     Attributes:
         result: The evaluation's result.
-        columns: Sample field name -> its values of every sample along the first axis.
+        block: One row per sample: every field of :class:`Sample` flattened, side by side
+            (one allocation per run: thousands of small arrays would fragment the heap).
+        layout: Field name -> (first column, shape of the field in one sample).
     """
 
     result: EvaluationResult
-    columns: dict[str, np.ndarray]
+    block: np.ndarray
+    layout: dict[str, tuple[int, tuple[int, ...]]]
 
     @classmethod
     def of(cls, result: EvaluationResult, samples: list[Sample]) -> KeptRun:
         """Stack ``samples`` (at least one)."""
-        return cls(result, {name: np.array([getattr(s, name) for s in samples])
-                            for name in SAMPLE_FIELDS})
+        first = samples[0]
+        shapes = {name: np.shape(getattr(first, name)) for name in SAMPLE_FIELDS}
+        layout, column = {}, 0
+        for name, shape in shapes.items():
+            layout[name] = (column, shape)
+            column += math.prod(shape)
+        block = np.empty((len(samples), column))
+        for name, (start, shape) in layout.items():
+            block[:, start:start + math.prod(shape)] = np.reshape(
+                [getattr(sample, name) for sample in samples], (len(samples), -1))
+        block.flags.writeable = False
+        return cls(result, block, layout)
 
     @property
     def nbytes(self) -> int:
         """Bytes of the stacked samples."""
-        return sum(column.nbytes for column in self.columns.values())
+        return self.block.nbytes
 
     def __len__(self) -> int:
-        return len(self.columns["time"])
+        return len(self.block)
 
     def samples(self) -> Iterator[Sample]:
         """The samples again, in time order (arrays are read-only views)."""
-        columns = self.columns
-        for index in range(len(self)):
-            values = {name: columns[name][index] for name in SAMPLE_FIELDS}
+        for row in self.block:
+            values = {name: row[start:start + math.prod(shape)].reshape(shape)
+                      for name, (start, shape) in self.layout.items()}
             values["time"] = float(values["time"])
             yield Sample(**values)
 
@@ -108,8 +122,6 @@ class RetainedRuns:
             return False
         self.forget(key)
         self._runs[key] = run
-        for column in run.columns.values():
-            column.flags.writeable = False
         self._bytes += run.nbytes
         while self._bytes > self.budget_bytes:
             _, oldest = self._runs.popitem(last=False)
