@@ -258,6 +258,8 @@ class EvaluationServer:
             return goal_handle.is_cancel_requested or self._stopping.is_set()
 
         if kept is not None:
+            self.node.get_logger().info(
+                f"{request.design.id}: publishing the kept run (not simulated again)")
             return self._replay(kept, observer, should_stop)
         samples: list[Sample] = []
 
