@@ -115,19 +115,22 @@ def test_same_pareto_with_one_and_two_workers_and_in_process(small_study, tmp_pa
         summaries[workers] = json.loads((out / "summary.json").read_text())
     assert summaries[2]["workers"] == 6
     assert front(summaries[1]) == front(summaries[2])
-    # the optimum's replays ran where its counted evaluations did: those workers keep them
-    counted, replays = {}, []
+    # the optimum's replays ran where its counted evaluations did, which keep those runs
+    counted = {}
     with (tmp_path / "w2" / "run.mcap").open("rb") as stream:
         reader = make_reader(stream, decoder_factories=[DecoderFactory()])
-        for _, channel, _, message in reader.iter_decoded_messages(
-                topics=["/rot/results", "/rot/replays"]):
-            if channel.topic == "/rot/results":
-                counted[(message.design_id, message.scenario)] = message.worker
-            else:
-                replays.append(message)
-    assert sorted(r.scenario for r in replays) == ["C", "D", "F"]
-    assert all(r.worker == counted[(r.design_id, r.scenario)] for r in replays)
-    assert len({r.worker for r in replays}) == 3
+        for _, _, _, message in reader.iter_decoded_messages(topics=["/rot/results"]):
+            counted[(message.design_id, message.scenario)] = message.worker
+    published = {}  # scenario -> (design, worker) of the kept runs published
+    for log in sorted((tmp_path / "w2" / "logs").glob("sim_*_w*.log")):
+        _, scenario, worker = log.stem.split("_")
+        for line in log.read_text().splitlines():
+            if "publishing the kept run" in line:
+                design = line.split("]: ")[-1].split(":")[0]
+                published[scenario] = (design, f"/rot/sim/{scenario}/{worker}/sim_node")
+    assert sorted(published) == ["C", "D", "F"]
+    assert all(counted[(design, scenario)] == worker
+               for scenario, (design, worker) in published.items())
     study = load_study(small_study)
     local = run_study(study, partial(evaluate, constraints=Constraints.from_mapping(
         study.constraints)))
