@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import statistics
 import sys
 import time
 
@@ -76,10 +77,14 @@ def test_runs_at_the_real_time_factor(ros, driven) -> None:
     ros.wait_for(lambda: len(odometry) >= start + 40 or process.returncode is not None, 30.0,
                  "40 more odometry messages")
     assert process.returncode is None, log_text(process.log_path)
-    (wall0, first), (wall1, last) = odometry[start], odometry[-1]
-    factor = (time_seconds(last.header.stamp) - time_seconds(first.header.stamp)) / (
-        wall1 - wall0)
-    assert factor == pytest.approx(REAL_TIME_FACTOR, rel=0.25)
+    # the median over windows of 10 messages: one message received late (a stall of this
+    # process) would bend a rate taken from the first and last message alone
+    received = odometry[start:]
+    rates = [(time_seconds(later.header.stamp) - time_seconds(earlier.header.stamp))
+             / (wall1 - wall0)
+             for (wall0, earlier), (wall1, later) in zip(received[:-10], received[10:],
+                                                          strict=True)]
+    assert statistics.median(rates) == pytest.approx(REAL_TIME_FACTOR, rel=0.25)
 
 
 def test_standing_still_without_commands(driven) -> None:
