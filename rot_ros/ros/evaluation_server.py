@@ -262,14 +262,15 @@ class EvaluationServer:
                 f"{request.design.id}: publishing the kept run (not simulated again)")
             return self._replay(kept, observer, should_stop)
         samples: list[Sample] = []
+        if self.retained.enabled:
+            forward = observer
 
-        def observe(sample: Sample) -> None:
-            samples.append(sample)
-            observer(sample)
+            def observer(sample: Sample) -> None:
+                samples.append(sample)
+                forward(sample)
 
         result = self.evaluator(design.concept, design.parameters, self.scenario,
-                                constraints=self.constraints,
-                                observer=observe if self.retained.enabled else observer,
+                                constraints=self.constraints, observer=observer,
                                 should_stop=should_stop)
         if result.status is Status.OK:
             self.retained.keep(key, result, samples)
