@@ -11,11 +11,13 @@ again, on any worker, when
 
 - its worker's heartbeat goes stale or says ``stopping`` (the worker died or left), or
   keeps saying ``idle`` without the result (the worker was restarted),
-- the goal is rejected (the worker was busy after all) or aborted (the worker failed),
+- the goal is rejected (the worker was busy after all) or aborted (the worker failed), or
+  the worker no longer knows it when its result is asked for (the result expired),
 - the goal gets no answer within :data:`GOAL_RESPONSE_TIMEOUT` (request or answer lost),
 - no result came within the job's timeout (the goal is then cancelled);
 
-after ``max_attempts`` failed attempts it ends with a ``timeout`` (or ``error``) result.
+after ``max_attempts`` failed attempts (a rejection or a forgotten goal is no failure) it
+ends with a ``timeout`` (or ``error``) result.
 Each job's result is counted once: the first result for a job wins, later ones (an attempt
 that was given up but finished after all) are ignored.
 
@@ -477,9 +479,7 @@ class Dispatcher:
                 self._finish(attempt)
                 self._release(attempt)
                 # a rejection is not the design's fault: retry without counting it
-                key = attempt.job.key
-                if key not in self._results:
-                    self._pending.appendleft(key)
+                self._retry(attempt.job.key)
             return
         attempt.goal = goal
         goal.get_result_async().add_done_callback(lambda f: self._queue("result", attempt, f))
@@ -500,11 +500,24 @@ class Dispatcher:
             if attempt.job.key not in self._results:
                 self._count(attempt.job.key, result)
             return
+        if status == GoalStatus.STATUS_UNKNOWN and response is not None:
+            # the worker answered that it does not know the goal: its result expired before
+            # it was asked for (a stalled client), or the worker restarted; not the design's
+            # fault, so it is tried again without counting a failure
+            if not attempt.given_up:
+                self._finish(attempt)
+                self._retry(attempt.job.key)
+            return
         if not attempt.given_up:
             message = response.result.result.message if response is not None else ""
             self._give_up(attempt, f"goal ended with status {status} on "
                                    f"{attempt.worker.node_name}" +
                           (f": {message}" if message else ""))
+
+    def _retry(self, key: JobKey) -> None:
+        """Send a job again, first in line, unless it has its result."""
+        if key not in self._results:
+            self._pending.appendleft(key)
 
     def _release(self, attempt: _Attempt) -> None:
         worker = attempt.worker

@@ -68,9 +68,12 @@ STOPPING_ACK_S = 2.0
 GOAL_REQUESTS_KEPT = 1000
 """Goal requests queued for an answer (rclpy's default of 10 drops the rest of a flood
 unanswered; every request must be accepted or rejected)."""
-RESULT_KEPT_S = 60
-"""Seconds a finished goal's result stays available (rclpy keeps 15 min by default, which
-holds every goal of a busy worker in memory)."""
+RESULT_KEPT_S = 2
+"""Seconds a finished goal's result stays available to a result request (the optimizer asks
+when the goal is accepted, before it ends). Every goal kept is listed in the status array
+the server publishes at each goal's acceptance, start and end, and each client decodes it:
+kept for a minute (rclpy's default is 15), 600 goals cost a client 24 ms per goal instead of
+6."""
 STALL_TIMEOUT_S = 30.0
 """Default seconds without progress after which a running evaluation counts as hung."""
 GOALS_HELD = 2

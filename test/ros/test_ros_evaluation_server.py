@@ -1,11 +1,13 @@
 """The evaluation server in process: its heartbeat tells a hung evaluation from a long one,
-and it publishes a kept run instead of simulating a design again."""
+it forgets a result seconds after its goal ends, and it publishes a kept run instead of
+simulating a design again."""
 
 from __future__ import annotations
 
 import threading
 import time
 
+from action_msgs.msg import GoalStatus
 from nav_msgs.msg import Odometry
 from rclpy.node import Node
 from ros_helpers import connect_evaluate_client, evaluate_goal, run_goal
@@ -13,7 +15,7 @@ from ros_helpers import connect_evaluate_client, evaluate_goal, run_goal
 from rot_interfaces.action import Evaluate
 from rot_interfaces.msg import WorkerStatus
 from rot_ros.ros import names, qos
-from rot_ros.ros.evaluation_server import EvaluationServer
+from rot_ros.ros.evaluation_server import RESULT_KEPT_S, EvaluationServer
 from rot_ros.ros.telemetry import RoverTelemetry
 from rot_ros.scenario.loader import load_scenario
 from rot_ros.sim.evaluate import evaluate
@@ -69,6 +71,30 @@ def test_heartbeat_stops_while_an_evaluation_hangs_and_resumes_after(ros) -> Non
         release.set()
         client.destroy()
         ros.node.destroy_subscription(subscription)
+        ros.executor.remove_node(node)
+        server.close(timeout=5.0)
+        node.destroy_node()
+
+
+def test_a_result_is_kept_for_its_time_then_forgotten(ros) -> None:
+    node = Node("forgetting_worker", namespace="/rot/test/forget", context=ros.context)
+    server = EvaluationServer(node, load_scenario("C"), 0, constraints=None, telemetry=None,
+                              heartbeat_period=1.0)
+    ros.executor.add_node(node)
+    client = connect_evaluate_client(ros, "/rot/test/forget/evaluate")
+    try:
+        # a goal for another scenario ends at once (with an error result)
+        early = ros.send_goal(client, evaluate_goal("D"), 10.0)
+        late = ros.send_goal(client, evaluate_goal("D"), 10.0)
+        time.sleep(RESULT_KEPT_S / 2.0)
+        kept = ros.goal_result(early, 10.0)
+        assert kept.status == GoalStatus.STATUS_SUCCEEDED
+        assert "serves scenario 'C'" in kept.result.result.message
+        time.sleep(RESULT_KEPT_S + 1.0)
+        # asked for too late: unknown (the optimizer then sends the job again)
+        assert ros.goal_result(late, 10.0).status == GoalStatus.STATUS_UNKNOWN
+    finally:
+        client.destroy()
         ros.executor.remove_node(node)
         server.close(timeout=5.0)
         node.destroy_node()
