@@ -30,6 +30,12 @@ EXIT_USAGE = 2
 EXIT_INTERRUPTED = 130
 PARENT_POLL_PERIOD = 0.5
 """How often [s] a node checks that the process that started it is alive."""
+EXECUTOR_THREADS = 4
+"""Threads of a node's executor, whatever the number of cores: rclpy's default, one per core
+this process may use, leaves a process confined to one core (taskset, a container's cpuset)
+a single thread, which a running evaluation holds while heartbeats, goal requests and
+cancels wait. Four cover a running evaluation, the next one starting and the short
+callbacks (the GIL runs one at a time anyway)."""
 
 
 class GraphNode(Protocol):
@@ -91,7 +97,7 @@ def run_node(make_node: Callable[[], GraphNode], name: str,
     signal.signal(signal.SIGTERM, _terminate_as_interrupt)
     node = None
     code = EXIT_OK
-    executor = MultiThreadedExecutor()
+    executor = MultiThreadedExecutor(num_threads=EXECUTOR_THREADS)
     try:
         node = make_node()
         executor.add_node(node)
