@@ -59,7 +59,8 @@ from rot_ros.sim.trace import Sample
 from rot_ros.sim.world import build_relief
 
 FEEDBACK_PERIOD = 0.5
-"""Wall-clock time [s] between two feedback messages of a goal."""
+"""Wall-clock time [s] between two feedback messages of a goal, and before the first (an
+evaluation shorter than that sends none: each message wakes every client of the action)."""
 RECORDER_WAIT = 10.0
 """Seconds a telemetry goal waits for a recorder to subscribe to the telemetry topics (on a
 loaded machine discovery takes seconds; a run that starts before loses its first samples)."""
@@ -313,7 +314,7 @@ class EvaluationServer:
                   ) -> Callable[[Sample], None]:
         """Feedback of one goal, and its telemetry when ``telemetry_of`` is given."""
         duration = self.scenario.duration
-        last_feedback = [0.0]
+        last_feedback = [time.monotonic()]
         telemetry = telemetry_of[0] if telemetry_of is not None else None
         started = [False]
 

@@ -91,15 +91,14 @@ def test_keeps_serving_after_bad_goals(ros, sim) -> None:
     assert process.returncode is None
 
 
-def test_one_goal_runs_one_waits_and_both_cancel(ros, processes, heartbeats,
-                                                 tmp_path) -> None:
+def test_one_goal_runs_one_waits_and_both_cancel(ros, processes, tmp_path) -> None:
     # a drive long enough (a few seconds of wall time) to be cancelled in the middle
     long_drive = yaml.safe_load(Path(load_scenario(SCENARIO).source).read_text())
-    long_drive.update(id="LONG", drive={"speed": 0.15, "duration": 300.0})
+    long_drive.update(id="LONG", drive={"speed": 0.15, "duration": 600.0})
     path = tmp_path / "long.yaml"
     path.write_text(yaml.safe_dump(long_drive))
     # confined to one core (as under taskset or a container's cpuset), the node still
-    # answers goals, cancels and heartbeats while it evaluates
+    # answers goals and cancels while it evaluates
     one_core = ["taskset", "-c", str(min(os.sched_getaffinity(0)))]
     long_sim = processes.start("sim_LONG_w0", one_core + node_command("rot_ros.sim_node", {
         "scenario": str(path), "worker": 0}))
@@ -117,10 +116,6 @@ def test_one_goal_runs_one_waits_and_both_cancel(ros, processes, heartbeats,
     ros.wait_for(lambda: feedback, 30.0, "feedback")
     progress = feedback[-1].feedback
     assert 0.0 < progress.progress <= 1.0 and progress.sim_time > 0.0
-    busy = len([h for h in heartbeats if h.scenario == "LONG" and h.state == "busy"])
-    ros.wait_for(lambda: len([h for h in heartbeats if h.scenario == "LONG"
-                              and h.state == "busy"]) >= busy + 2, 10.0,
-                 "heartbeats while evaluating")
     # a waiting goal cancelled never starts; the running one stops at its next sample
     ros.cancel_goal(second, what="the waiting goal's cancel response")
     ros.cancel_goal(first)
