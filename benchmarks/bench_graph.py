@@ -4,13 +4,16 @@ Run ``python benchmarks/bench_graph.py`` for a short report, ``--json`` for one 
 ``--reference`` to also time the reference ExoMars study (population 40 x 25 generations,
 1000 designs x 7 scenarios; about 20 minutes on 2 cores).
 
-- *overhead*: the same design simulated in this process (``evaluate``) and through a sim
-  node process (Evaluate action round trip seen by a client), medians over repeats; once
-  with nobody listening to the telemetry and once with a subscriber on every telemetry
-  topic (then the messages are built and sent). And *pipelined*, as the optimizer uses a
-  worker: the next goal is sent while one runs, so it waits at the worker and starts when
-  the running one ends; the figure is the time per evaluation of a block of such goals
-  against a block of in-process evaluations (blocks alternate).
+- *overhead*: the nominal design simulated in this process (``evaluate``) and through a
+  sim node process (Evaluate action round trip seen by a client), for each scenario of the
+  reference study (one sim node each), every process on one core; one goal at a time,
+  each after an in-process evaluation, and *pipelined* as the optimizer uses a worker: the
+  next goal is sent while one runs, so it waits at the worker and starts when the running
+  one ends (short blocks of such goals alternate with in-process blocks). Each figure is
+  the median over adjacent pairs, which a change of the machine's speed affects alike. The
+  study's figure weighs each scenario's overhead by its in-process time (a study runs each
+  once per design). Once more for one scenario with a subscriber on every telemetry topic
+  (then the messages are built and sent).
 - *parallel*: ``rot optimize`` on a one-scenario study with two workers and the reference
   study's population (40), without telemetry and with the default policy; its
   ``parallel_efficiency`` is the sum of evaluation wall times over wall time x
@@ -59,8 +62,10 @@ from rot_ros.ros.processes import (
     graph_environment,
     node_command,
 )
+from rot_ros.ros.spin import EXECUTOR_THREADS
 from rot_ros.sim.evaluate import evaluate
 
+STUDY_SCENARIOS = "ABCDEFG"
 OVERHEAD_TARGET = 0.05
 EFFICIENCY_TARGET = 0.9
 REFERENCE_TARGET_S = 20 * 60.0
@@ -96,6 +101,9 @@ class _InGroup:
         return returned[0]
 
 
+NOMINAL = Design(id="nominal", concept="exomars")
+
+
 def _wait(future, timeout: float):
     done = threading.Event()
     future.add_done_callback(lambda _: done.set())
@@ -119,101 +127,159 @@ def _subscribe_telemetry(node: Node, namespace: str) -> list:
     return subscriptions
 
 
-def measure_overhead(scenario: str, repeats: int, domain_id: int) -> dict[str, object]:
-    """Evaluation in process vs through a sim node's action, medians over ``repeats``.
+class _Worker:
+    """A client of one sim node's Evaluate action, its goals sent from the client's group."""
 
-    In-process evaluations alternate with the round trips, so that a change of load on
-    the machine affects both alike.
+    def __init__(self, node: Node, in_group: _InGroup, scenario: str) -> None:
+        self.scenario = scenario
+        self.in_group = in_group
+        self.client = ActionClient(node, Evaluate, names.evaluate_action(scenario, 0),
+                                   callback_group=in_group.group)
+        self.plain = Evaluate.Goal(design=NOMINAL, scenario=scenario)
+        # a goal with telemetry publishes at the sim node's rate to whoever listens
+        self.watched = Evaluate.Goal(design=NOMINAL, scenario=scenario, telemetry=True)
+
+    def connect(self) -> None:
+        """Wait for the server, and until it has discovered this client too (its goal
+        requests are dropped before): a probe, a scenario the node does not serve, ends
+        at once with an error; it is repeated until one is answered."""
+        if not self.client.wait_for_server(timeout_sec=60.0):
+            raise TimeoutError(f"the sim node of {self.scenario} did not start")
+        probe = Evaluate.Goal(design=NOMINAL, scenario="__probe__")
+        for _ in range(20):
+            with contextlib.suppress(TimeoutError):
+                _wait(self.in_group(lambda: self.client.send_goal_async(probe)), 3.0)
+                return
+        raise TimeoutError(f"the sim node of {self.scenario} answers no goal")
+
+    def send(self, goal: Evaluate.Goal):
+        """Send a goal; return the future of its result once it is accepted."""
+        handle = _wait(self.in_group(lambda: self.client.send_goal_async(goal)), 60.0)
+        return self.in_group(handle.get_result_async)
+
+    def round_trips(self, goal: Evaluate.Goal, repeats: int) -> dict[str, float]:
+        """One goal at a time, each right after an in-process evaluation, so that a change
+        of the machine's speed affects both alike; the overhead is the median over these
+        pairs of round trip / in-process time."""
+        trips, served, local = [], [], []
+        for number in range(repeats + 1):  # the first round trip warms the node up
+            in_process = _in_process(self.scenario)
+            started = time.perf_counter()
+            response = _wait(self.send(goal), 600.0)
+            if number:
+                trips.append(time.perf_counter() - started)
+                served.append(response.result.result.wall_time)
+                local.append(in_process)
+        return {"in_process_s": statistics.median(local),
+                "round_trip_s": statistics.median(trips),
+                "node_evaluation_s": statistics.median(served),
+                "transport_s": statistics.median(t - s for t, s in zip(trips, served,
+                                                                        strict=True)),
+                "overhead_fraction": statistics.median(
+                    t / s for t, s in zip(trips, local, strict=True)) - 1.0}
+
+    def pipelined(self, repeats: int, block: int = 4) -> dict[str, float]:
+        """As the optimizer sends jobs: the next goal waits at the worker (which holds two)
+        and starts when the running one ends. Short blocks of such goals alternate with as
+        many in-process evaluations; the overhead is the median over these pairs of blocks
+        of the time per evaluation through the node / in process (the first goal of a
+        block waits for its round trip, the last one's result comes back unhidden: a little
+        more than in a study's long runs of jobs)."""
+        local, through = [], []
+        for _ in range(repeats):
+            local.append(statistics.fmean(_in_process(self.scenario) for _ in range(block)))
+            started = time.perf_counter()
+            results: list = []
+            for number in range(block):
+                if number >= 2:
+                    _wait(results[number - 2], 600.0)
+                results.append(self.send(self.plain))
+            for result in results[-2:]:
+                _wait(result, 600.0)
+            through.append((time.perf_counter() - started) / block)
+        return {"in_process_s": statistics.median(local),
+                "per_evaluation_s": statistics.median(through),
+                "overhead_fraction": statistics.median(
+                    t / s for t, s in zip(through, local, strict=True)) - 1.0}
+
+
+def _in_process(scenario: str) -> float:
+    started = time.perf_counter()
+    evaluate("exomars", {}, scenario)
+    return time.perf_counter() - started
+
+
+def measure_overhead(scenarios: str, repeats: int, telemetry_scenario: str,
+                     domain_id: int) -> dict[str, object]:
+    """Evaluations in process vs through sim node processes, for each scenario of a study.
+
+    The study's figure weighs each scenario's overhead by its in-process time, as a study
+    runs each scenario once per design.
     """
-    design = Design(id="nominal", concept="exomars")
-    plain = Evaluate.Goal(design=design, scenario=scenario)
-    # a goal with telemetry publishes at the sim node's rate to whoever listens
-    watched = Evaluate.Goal(design=design, scenario=scenario, telemetry=True)
-    evaluate("exomars", {}, scenario)  # warm the caches like the node's first goal does
+    # every process of the measurement on one core: on this VM one core is at times 30 %
+    # slower than the other, which would skew whichever process it runs; and so the client's
+    # work (as the optimizer's) takes time from the evaluations it waits for
+    cores = os.sched_getaffinity(0)
+    os.sched_setaffinity(0, {min(cores)})
+    try:
+        return _measure_overhead(scenarios, repeats, telemetry_scenario, domain_id)
+    finally:
+        os.sched_setaffinity(0, cores)
+
+
+def _measure_overhead(scenarios: str, repeats: int, telemetry_scenario: str,
+                      domain_id: int) -> dict[str, object]:
+    for scenario in scenarios:
+        evaluate("exomars", {}, scenario)  # warm the caches like the node's first goal does
     env = graph_environment(domain_id)
     os.environ[DISCOVERY_RANGE_ENV] = env[DISCOVERY_RANGE_ENV]
     context = Context()
     rclpy.init(context=context, domain_id=domain_id)
+    per_scenario: dict[str, dict[str, object]] = {}
     with tempfile.TemporaryDirectory() as logs, ProcessGroup(env, Path(logs)) as group:
-        group.start("sim", node_command("rot_ros.sim_node", {"scenario": scenario}))
+        for scenario in scenarios:
+            group.start(f"sim_{scenario}",
+                        node_command("rot_ros.sim_node", {"scenario": scenario}))
         node = Node("bench_graph", context=context)
-        executor = MultiThreadedExecutor(context=context)
+        executor = MultiThreadedExecutor(num_threads=EXECUTOR_THREADS, context=context)
         executor.add_node(node)
         thread = threading.Thread(target=executor.spin, daemon=True)
         thread.start()
         in_group = _InGroup(node)
-        client = ActionClient(node, Evaluate, names.evaluate_action(scenario, 0),
-                              callback_group=in_group.group)
-        if not client.wait_for_server(timeout_sec=60.0):
-            raise TimeoutError("the sim node did not start")
-        # until the node has discovered this client too, its goal requests are dropped: a
-        # probe (a scenario the node does not serve: an error result at once) is repeated
-        # until one is answered
-        probe = Evaluate.Goal(design=design, scenario="__probe__")
-        for _ in range(20):
-            with contextlib.suppress(TimeoutError):
-                _wait(in_group(lambda: client.send_goal_async(probe)), 3.0)
-                break
-
-        def round_trips(goal: Evaluate.Goal) -> tuple[list[float], list[float], list[float]]:
-            trips, served, local = [], [], []
-            for number in range(repeats + 1):  # the first round trip warms the node up
-                started = time.perf_counter()
-                handle = _wait(in_group(lambda: client.send_goal_async(goal)), 60.0)
-                response = _wait(in_group(handle.get_result_async), 600.0)
-                if number:
-                    trips.append(time.perf_counter() - started)
-                    served.append(response.result.result.wall_time)
-                    local.append(evaluate("exomars", {}, scenario).wall_time_s)
-            return trips, served, local
-
-        def pipelined(goal: Evaluate.Goal, count: int) -> float:
-            """Seconds per evaluation with one goal waiting at the worker (it holds two)."""
-            started = time.perf_counter()
-            results = []
-            for number in range(count):
-                if number >= 2:
-                    _wait(results[number - 2], 600.0)
-                handle = _wait(in_group(lambda: client.send_goal_async(goal)), 60.0)
-                results.append(in_group(handle.get_result_async))
-            for result in results[-2:]:
-                _wait(result, 600.0)
-            return (time.perf_counter() - started) / count
-
-        def in_process(count: int) -> float:
-            started = time.perf_counter()
-            for _ in range(count):
-                evaluate("exomars", {}, scenario)
-            return (time.perf_counter() - started) / count
-
-        quiet_trips, quiet_served, quiet_local = round_trips(plain)
-        blocks = [(in_process(repeats), pipelined(plain, repeats)) for _ in range(3)]
-        subscriptions = _subscribe_telemetry(node, names.sim_namespace(scenario, 0))
+        workers = {scenario: _Worker(node, in_group, scenario) for scenario in scenarios}
+        for worker in workers.values():
+            worker.connect()
+        for scenario, worker in workers.items():
+            per_scenario[scenario] = {"one_at_a_time": worker.round_trips(worker.plain, repeats),
+                                      "pipelined": worker.pipelined(repeats)}
+        watched = workers[telemetry_scenario]
+        subscriptions = _subscribe_telemetry(node, names.sim_namespace(telemetry_scenario, 0))
         time.sleep(1.0)  # discovery of the new subscriptions
-        busy_trips, busy_served, busy_local = round_trips(watched)
-        executor.shutdown(timeout_sec=2.0)  # first: no callback may run on what is destroyed
+        telemetry = watched.round_trips(watched.watched, repeats)
+        # first: no callback may run on what is destroyed, and the node must be destroyed
+        # here, not by the spinning thread after the sim nodes have gone (Fast DDS can
+        # deadlock destroying a participant while it handles the others' departure)
+        executor.shutdown(timeout_sec=5.0)
+        thread.join(timeout=5.0)
         for subscription in subscriptions:
             node.destroy_subscription(subscription)
-        client.destroy()
+        for worker in workers.values():
+            worker.client.destroy()
         node.destroy_node()
     context.try_shutdown()
 
-    def figures(trips: list[float], served: list[float], local: list[float]
-                ) -> dict[str, float]:
-        trip, in_process = statistics.median(trips), statistics.median(local)
-        return {"in_process_s": in_process, "round_trip_s": trip,
-                "node_evaluation_s": statistics.median(served),
-                "transport_s": statistics.median(t - s for t, s in zip(trips, served,
-                                                                        strict=True)),
-                "overhead_fraction": (trip - in_process) / in_process}
+    def study(mode: str, through: str) -> dict[str, float]:
+        # each scenario's overhead weighed by its share of a design's evaluation time
+        in_process = sum(figures[mode]["in_process_s"] for figures in per_scenario.values())
+        total = sum(figures[mode]["in_process_s"] * (1.0 + figures[mode]["overhead_fraction"])
+                    for figures in per_scenario.values())
+        return {"in_process_s": in_process, through: total,
+                "overhead_fraction": total / in_process - 1.0}
 
-    local_s = statistics.median(local for local, _ in blocks)
-    pipelined_s = statistics.median(through for _, through in blocks)
-    return {"scenario": scenario, "repeats": repeats,
-            "no_subscribers": figures(quiet_trips, quiet_served, quiet_local),
-            "pipelined": {"in_process_s": local_s, "per_evaluation_s": pipelined_s,
-                          "overhead_fraction": pipelined_s / local_s - 1.0},
-            "telemetry_subscribed": figures(busy_trips, busy_served, busy_local),
+    return {"scenarios": per_scenario, "repeats": repeats,
+            "study": {"one_at_a_time": study("one_at_a_time", "round_trip_s"),
+                      "pipelined": study("pipelined", "per_evaluation_s")},
+            "telemetry_subscribed": {"scenario": telemetry_scenario, **telemetry},
             "target_fraction": OVERHEAD_TARGET}
 
 
@@ -275,7 +341,10 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--json", action="store_true", help="print one JSON object")
     parser.add_argument("--reference", action="store_true",
                         help="also time the reference ExoMars study (about 20 minutes)")
-    parser.add_argument("--scenario", default="C", help="scenario of the overhead figure")
+    parser.add_argument("--scenarios", default=STUDY_SCENARIOS,
+                        help="scenarios of the overhead figure (the reference study's)")
+    parser.add_argument("--telemetry-scenario", default="C",
+                        help="scenario of the overhead figure with telemetry subscribers")
     parser.add_argument("--repeats", type=int, default=9, help="round trips per variant")
     parser.add_argument("--population", type=int, default=40,
                         help="population of the parallel-efficiency study (the reference "
@@ -285,7 +354,8 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     domain = default_domain_id()
     report: dict[str, object] = {
-        "overhead": measure_overhead(args.scenario, args.repeats, domain),
+        "overhead": measure_overhead(args.scenarios, args.repeats, args.telemetry_scenario,
+                                     domain),
         "parallel": measure_parallel(domain, args.population, args.generations),
     }
     if args.reference:
@@ -294,15 +364,18 @@ def main(argv: list[str] | None = None) -> int:
         print(json.dumps(report, indent=2))
         return 0
     overhead, parallel = report["overhead"], report["parallel"]
-    print(f"overhead per evaluation ({overhead['scenario']}): in process "
-          f"{overhead['no_subscribers']['in_process_s']:.3f} s, through the action "
-          f"{overhead['no_subscribers']['round_trip_s']:.3f} s "
-          f"({overhead['no_subscribers']['overhead_fraction']:+.1%}), with telemetry "
-          f"subscribers {overhead['telemetry_subscribed']['round_trip_s']:.3f} s "
-          f"({overhead['telemetry_subscribed']['overhead_fraction']:+.1%}); pipelined as the "
-          f"optimizer sends jobs {overhead['pipelined']['per_evaluation_s']:.3f} s per "
-          f"evaluation ({overhead['pipelined']['overhead_fraction']:+.1%}); target "
-          f"<= {OVERHEAD_TARGET:.0%}")
+    for scenario, figures in overhead["scenarios"].items():
+        alone, pipelined = figures["one_at_a_time"], figures["pipelined"]
+        print(f"{scenario}: in process {alone['in_process_s']:.3f} s, one goal at a time "
+              f"{alone['round_trip_s']:.3f} s ({alone['overhead_fraction']:+.1%}), pipelined "
+              f"{pipelined['per_evaluation_s']:.3f} s per evaluation "
+              f"({pipelined['overhead_fraction']:+.1%})")
+    study, telemetry = overhead["study"], overhead["telemetry_subscribed"]
+    print(f"ROS overhead per evaluation of the study ({''.join(overhead['scenarios'])}): one "
+          f"goal at a time {study['one_at_a_time']['overhead_fraction']:+.1%}, pipelined as "
+          f"the optimizer sends jobs {study['pipelined']['overhead_fraction']:+.1%}; target "
+          f"<= {OVERHEAD_TARGET:.0%}; {telemetry['scenario']} with telemetry subscribers "
+          f"{telemetry['overhead_fraction']:+.1%}")
     print(f"parallel efficiency, {parallel['workers']} workers on {parallel['cpu_cores']} "
           f"cores: {parallel['parallel_efficiency']:.2f} ({parallel['evaluations']} "
           f"evaluations in {parallel['wall_time_s']:.1f} s); target >= {EFFICIENCY_TARGET}")
