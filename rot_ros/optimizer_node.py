@@ -67,9 +67,11 @@ from rot_ros.sim.result import EvaluationResult, Status
 NODE_NAME = "optimizer"
 SUMMARY_FILE = "summary.json"
 CHECKPOINT_FILE = "checkpoint.json"
-PUBLISHED_ACK_S = 2.5
+PUBLISHED_ACK_S = 3.5
 """Seconds the optimizer waits at its end for its results and designs to be acknowledged
-(within ``rot optimize``'s stop budget for it)."""
+(within ``rot optimize``'s stop budget for it). More than Fast DDS's heartbeat period (3 s):
+a sample lost on its way (a shared-memory buffer full during a telemetry burst) is sent
+again only after the reader, told by a heartbeat, asks for it."""
 NOMINAL_TIMEOUT = 600.0
 """Seconds the nominal design may take in a scenario (nothing is known about it yet)."""
 TIMEOUT_PER_NOMINAL = 20.0

@@ -54,7 +54,7 @@ HEARTBEAT_TIMEOUT = 5.0
 two sim processes per core; scaled up with more (see :func:`heartbeat_timeout`)."""
 STARTUP_TIMEOUT = 180.0
 """Seconds a (re)started sim node may take to send its first heartbeat (many start at once)."""
-STOP_BUDGET = 9.0
+STOP_BUDGET = 9.5
 """Seconds within which every process is stopped at the end or on Ctrl-C."""
 RUN_FILES = ("checkpoint.json", "summary.json")
 """Files whose presence means that a folder holds a run."""
@@ -473,7 +473,7 @@ class GraphSupervisor:
         telemetry of the last replays); then the sim nodes.
         """
         deadline = time.monotonic() + STOP_BUDGET
-        for name, share in (("optimizer", 0.35), ("recorder", 0.45)):
+        for name, share in (("optimizer", 0.4), ("recorder", 0.45)):
             first = [p for p in self.group.running() if p.name == name]
             self.group.stop(first, interrupt_timeout=share * STOP_BUDGET,
                             terminate_timeout=0.05 * STOP_BUDGET)
