@@ -30,12 +30,12 @@ EXIT_USAGE = 2
 EXIT_INTERRUPTED = 130
 PARENT_POLL_PERIOD = 0.5
 """How often [s] a node checks that the process that started it is alive."""
-EXECUTOR_THREADS = 4
+EXECUTOR_THREADS = 2
 """Threads of a node's executor, whatever the number of cores: rclpy's default, one per core
 this process may use, leaves a process confined to one core (taskset, a container's cpuset)
 a single thread, which a running evaluation holds while heartbeats, goal requests and
-cancels wait. Four cover a running evaluation, the next one starting and the short
-callbacks (the GIL runs one at a time anyway)."""
+cancels wait. Two cover the one long callback a node runs at a time (an evaluation, the
+drive loop) and the short ones beside it; more would only contend for the GIL."""
 
 
 class GraphNode(Protocol):
