@@ -10,8 +10,9 @@ The same study (scenarios C, D, F; ``--population`` designs, 6 by default, x
 - *overhead*: the study's wall time (``summary.json`` ``wall_time_s``: from the first
   dispatch to the end) without a recorder, with the recorder and telemetry ``none``
   (designs, results, heartbeats), and with the recorder and the default ``nominal+best``
-  (also the nominal's telemetry and the replays of the selected optimum, which are extra
-  simulations: their share of the study is reported apart);
+  (also the telemetry replays of the nominal and the selected optimum at the end, published
+  from the sim nodes' kept runs or else simulated again: their number beside the counted
+  evaluations is reported apart);
 - *size*: the MCAP bytes of each telemetry policy, per counted evaluation, and per
   evaluation with telemetry;
 - *demo*: the MCAP of the demo study (``make demo``) with the default policy.
@@ -133,7 +134,8 @@ def bench(skip_demo: bool, repeats: int, population: int = 6, generations: int =
             "overhead": {
                 "recorder_only": runs["recorder_none"]["wall_time_s"] / plain - 1.0,
                 "default_policy": runs["recorder_nominal+best"]["wall_time_s"] / plain - 1.0,
-                "replay_share_of_evaluations": 1.0 / designs,
+                # the nominal and the selected optimum in every scenario
+                "replay_share_of_evaluations": 2.0 / designs,
                 "target": OVERHEAD_TARGET,
             },
             "size": sizes,
@@ -168,8 +170,8 @@ def main() -> int:
         return 0
     overhead = result["overhead"]
     print(f"study {result['study']}: recorder alone {overhead['recorder_only']:+.1%}, "
-          f"recorder + nominal+best {overhead['default_policy']:+.1%} (replays are "
-          f"{overhead['replay_share_of_evaluations']:.1%} more simulations); target "
+          f"recorder + nominal+best {overhead['default_policy']:+.1%} (replays: "
+          f"{overhead['replay_share_of_evaluations']:.1%} of the evaluations); target "
           f"<= {OVERHEAD_TARGET:.0%}")
     for policy, size in result["size"].items():
         print(f"  {policy:<13} {size['mcap_mb']:7.2f} MB, {size['mb_per_evaluation']:.3f} MB "

@@ -15,15 +15,15 @@ generation on ``/rot/generations`` (all transient-local, so late joiners get the
 run), writes ``checkpoint.json`` after each generation and
 ``summary.json`` at the end (also when interrupted) into ``out``, and exits.
 
-Telemetry (parameter ``telemetry``): ``none``; ``nominal+best`` (default), the nominal's
-jobs ask the sim nodes for telemetry and, after the last generation, the selected optimum
-(:func:`rot_ros.optimize.selection.selected_optimum`) is replayed in every scenario with
-telemetry (a worker that still keeps its run publishes that, else it simulates it again),
-its results going to ``/rot/replays`` (not counted; only when a recorder, or another
-subscriber of ``/rot/replays``, is on the graph); ``all``,
-every job asks for telemetry. With ``record:=true`` (a recorder was started with the
-run) the node waits for the recorder before the nominal, so that nothing is published
-before it listens.
+Telemetry (parameter ``telemetry``): ``none``; ``nominal+best`` (default), after the last
+generation the nominal and the selected optimum
+(:func:`rot_ros.optimize.selection.selected_optimum`) are replayed in every scenario with
+telemetry (a worker that still keeps the run publishes that, else it simulates it again;
+the nominal's own jobs run without, so that the study does not wait for its telemetry),
+their results going to ``/rot/replays`` (not counted; only when a recorder, or another
+subscriber of ``/rot/replays``, is on the graph); ``all``, every job asks for telemetry.
+With ``record:=true`` (a recorder was started with the run) the node waits for the recorder
+before the nominal, so that nothing is published before it listens.
 
 Same study and seed give the same designs and Pareto front whatever the number of workers
 and whoever ran what: results are keyed by ``(design_id, scenario)``, and every
@@ -53,6 +53,7 @@ from rot_interfaces.msg import EvaluationResult as ResultMsg
 from rot_ros.errors import ConfigError, RotError
 from rot_ros.optimize import Candidate, Optimization, Study, load_study
 from rot_ros.optimize import GenerationSummary as CoreSummary
+from rot_ros.optimize.engine import NOMINAL_ID
 from rot_ros.optimize.selection import selected_optimum
 from rot_ros.record.metadata import DEFAULT_TELEMETRY_POLICY, TELEMETRY_POLICIES
 from rot_ros.record.topics import RECORDER_NAME, REPLAYS_TOPIC, ROBOT_DESCRIPTION_TOPIC
@@ -200,8 +201,8 @@ class OptimizerNode(Node):
                                  "never)", high=2**31 - 1)
         self.telemetry = declare_string(
             self, "telemetry", DEFAULT_TELEMETRY_POLICY,
-            "evaluations with telemetry: none, nominal+best (the nominal, and replays of the "
-            "selected optimum), all", choices=TELEMETRY_POLICIES)
+            "evaluations with telemetry: none, nominal+best (replays of the nominal and the "
+            "selected optimum at the end), all", choices=TELEMETRY_POLICIES)
         self.record = declare_bool(self, "record", False,
                                    "a recorder runs with this study: wait for it first")
         self.study = apply_overrides(load_study(study_path), population=population,
@@ -288,10 +289,10 @@ class OptimizerNode(Node):
                 f"{summary.pareto_size} on the front, hypervolume {summary.hypervolume:.4g}")
         if optimization.done and not self._stop.is_set() and self.telemetry == "nominal+best":
             if self._replays_watched():
-                self._replay_optimum(optimization)
+                self._replay_with_telemetry(optimization)
             else:
-                self.get_logger().info("no recorder on the graph: the selected optimum is "
-                                       "not replayed with telemetry")
+                self.get_logger().info("no recorder on the graph: the nominal and the "
+                                       "selected optimum are not replayed with telemetry")
 
     def _replays_watched(self) -> bool:
         """Whether a recorder (or anyone listening to the replays) would get a replay."""
@@ -311,8 +312,8 @@ class OptimizerNode(Node):
                 return
             time.sleep(0.1)
 
-    def _replay_optimum(self, optimization: Optimization) -> None:
-        """Replay the selected optimum in every scenario, with telemetry.
+    def _replay_with_telemetry(self, optimization: Optimization) -> None:
+        """Replay the nominal and the selected optimum in every scenario, with telemetry.
 
         The results go to ``/rot/replays``. A worker that keeps the run publishes it; one
         that no longer does simulates it again, and as evaluations are deterministic, a
@@ -320,32 +321,34 @@ class OptimizerNode(Node):
         """
         chosen = selected_optimum(optimization)
         if chosen is None:
-            self.get_logger().warning("no feasible design on the front: no replay")
-            return
-        candidate = optimization.candidate(chosen["design_id"])
-        design = DesignSpec(candidate.design_id, candidate.generation, self.study.rover,
-                            dict(candidate.parameters))
-        self.get_logger().info(f"replaying the selected optimum {design.design_id} with "
-                               "telemetry")
+            self.get_logger().warning("no feasible design on the front: only the nominal "
+                                      "is replayed")
+        replayed = list(dict.fromkeys([NOMINAL_ID, *([chosen["design_id"]] if chosen else [])]))
+        counted = {d["design_id"]: d["objectives"] for d in optimization.designs()
+                   if d["design_id"] in replayed}
+        self.get_logger().info(f"replaying {' and '.join(replayed)} with telemetry")
         assert self.replay_dispatcher is not None
         jobs = []
-        for spec in self.study.scenarios:
-            # on the worker that counted it: it keeps the run (while it is alive)
-            counted = self.dispatcher.result_of((design.design_id, spec.id))
-            jobs.append(Job(design, spec.id, self._timeout(spec.id), telemetry=True,
-                            worker=counted.worker if counted is not None else ""))
+        for design_id in replayed:
+            candidate = optimization.candidate(design_id)
+            design = DesignSpec(candidate.design_id, candidate.generation, self.study.rover,
+                                dict(candidate.parameters))
+            for spec in self.study.scenarios:
+                # on the worker that counted it: it keeps the run (while it is alive)
+                result = self.dispatcher.result_of((design_id, spec.id))
+                jobs.append(Job(design, spec.id, self._timeout(spec.id), telemetry=True,
+                                worker=result.worker if result is not None else ""))
         self.replay_dispatcher.submit(jobs)
-        results = self.replay_dispatcher.wait_all(
-            [(design.design_id, spec.id) for spec in self.study.scenarios], stop=self._stop)
-        for (_, scenario), replay in results.items():
+        results = self.replay_dispatcher.wait_all([job.key for job in jobs], stop=self._stop)
+        for (design_id, scenario), replay in results.items():
             for name, value in replay.result.objectives.items():
-                counted = chosen["objectives"].get(f"{scenario}.{name}")
-                if counted is not None and not math.isclose(value, counted,
-                                                            rel_tol=REPLAY_TOLERANCE):
+                value_counted = counted[design_id].get(f"{scenario}.{name}")
+                if value_counted is not None and not math.isclose(
+                        value, value_counted, rel_tol=REPLAY_TOLERANCE):
                     self.get_logger().warning(
-                        f"the replay of {design.design_id} in {scenario} gives {name} = "
-                        f"{value:.9g}, the counted evaluation {counted:.9g}: the simulation "
-                        "is not deterministic")
+                        f"the replay of {design_id} in {scenario} gives {name} = "
+                        f"{value:.9g}, the counted evaluation {value_counted:.9g}: the "
+                        "simulation is not deterministic")
 
     def _gather(self, keys: list[JobKey], optimization: Optimization
                 ) -> dict[JobKey, WorkerResult]:
@@ -421,10 +424,9 @@ class OptimizerNode(Node):
             if not keys:
                 continue
             if not reasons:
-                telemetry = self.telemetry == "all" or (self.telemetry == "nominal+best"
-                                                        and candidate.generation == 0)
                 self.dispatcher.submit(Job(design, scenario, self._timeout(scenario),
-                                           telemetry=telemetry) for _, scenario in keys)
+                                           telemetry=self.telemetry == "all")
+                                       for _, scenario in keys)
                 continue
             for key in keys:
                 result = EvaluationResult(scenario=key[1], status=Status.INFEASIBLE,
@@ -489,7 +491,7 @@ class OptimizerNode(Node):
             "evaluation_wall_time_s": stats.evaluation_wall_time,
             "dispatched": stats.dispatched,
             "retried": stats.retried,
-            # telemetry replays of the selected optimum (not counted as evaluations)
+            # telemetry replays of the nominal and the selected optimum (not counted)
             "replays_dispatched": replays.dispatched,
             "interrupted": optimization is None or not optimization.done,
         })

@@ -116,8 +116,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     parser.add_argument("--telemetry", choices=TELEMETRY_POLICIES,
                         default=DEFAULT_TELEMETRY_POLICY,
                         help="evaluations recorded with telemetry in DIR/run.mcap: none, "
-                             "nominal+best (the nominal, and a replay of the selected optimum "
-                             "in every scenario; default), all")
+                             "nominal+best (replays of the nominal and the selected optimum "
+                             "in every scenario at the end; default), all")
     parser.add_argument("--telemetry-rate", type=float, default=10.0, metavar="HZ",
                         help="telemetry samples per simulated second (default 10)")
     parser.set_defaults(func=run)

@@ -161,8 +161,8 @@ def _interrupt_then_resume(kind: str, study: Path, reference: dict, out: Path,
     assert saved | set(second_run) == {(d["design_id"], s) for d in reference["designs"]
                                        for s in SCENARIOS}
     assert max(second_run.values()) == 1
-    # goals sent: the jobs left, plus the telemetry replay of the selected optimum in each
-    # scenario for the recording (its results are not counted)
+    # goals sent: the jobs left (the telemetry replays of the nominal and the selected
+    # optimum for the recording go through a dispatcher of their own, not counted)
     assert resumed["dispatched"] <= TOTAL - len(saved)
 
 

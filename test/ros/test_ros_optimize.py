@@ -121,16 +121,15 @@ def test_same_pareto_with_one_and_two_workers_and_in_process(small_study, tmp_pa
         reader = make_reader(stream, decoder_factories=[DecoderFactory()])
         for _, _, _, message in reader.iter_decoded_messages(topics=["/rot/results"]):
             counted[(message.design_id, message.scenario)] = message.worker
-    published = {}  # scenario -> (design, worker) of the kept runs published
+    published = []  # (scenario, design, worker) of the kept runs published
     for log in sorted((tmp_path / "w2" / "logs").glob("sim_*_w*.log")):
         _, scenario, worker = log.stem.split("_")
         for line in log.read_text().splitlines():
             if "publishing the kept run" in line:
                 design = line.split("]: ")[-1].split(":")[0]
-                published[scenario] = (design, f"/rot/sim/{scenario}/{worker}/sim_node")
-    assert sorted(published) == ["C", "D", "F"]
-    assert all(counted[(design, scenario)] == worker
-               for scenario, (design, worker) in published.items())
+                published.append((scenario, design, f"/rot/sim/{scenario}/{worker}/sim_node"))
+    assert sorted({scenario for scenario, _, _ in published}) == ["C", "D", "F"]
+    assert all(counted[(design, scenario)] == worker for scenario, design, worker in published)
     study = load_study(small_study)
     local = run_study(study, partial(evaluate, constraints=Constraints.from_mapping(
         study.constraints)))

@@ -131,22 +131,24 @@ def test_the_recording_holds_what_the_contract_says(run) -> None:
     assert len(descriptions) == len(designs) == 9
     assert all("<robot" in d.data for d in descriptions)
     assert descriptions[0].data != descriptions[1].data  # one URDF per design, in order
-    # telemetry: the nominal and the replay of the selected optimum, in each scenario
+    # telemetry: the replays of the nominal and the selected optimum, in each scenario
     summary = json.loads((run / "summary.json").read_text())
     optimum = selected_optimum(summary["pareto"])["design_id"]
+    replayed = list(dict.fromkeys(["nominal", optimum]))
     for scenario in SCENARIOS:
         namespace = f"/rot/sim/{scenario}/w0"
-        assert [d.id for d in on(f"{namespace}/design")] == ["nominal", optimum]
+        assert [d.id for d in on(f"{namespace}/design")] == replayed
         terrain = on(f"{namespace}/terrain")[-1].markers[0]
         assert terrain.type == 11 and len(terrain.points) > 100  # TRIANGLE_LIST
         assert len(on(f"{namespace}/tf")) == len(on(f"{namespace}/odom")) > 20
     counted = {(r.design_id, r.scenario): list(r.objective_values)
                for r in on("/rot/results")}
     replays = on("/rot/replays")
-    assert sorted(r.scenario for r in replays) == SCENARIOS
+    assert sorted((r.design_id, r.scenario) for r in replays) == sorted(
+        (design, scenario) for design in replayed for scenario in SCENARIOS)
     for replay in replays:
-        assert replay.design_id == optimum and replay.worker.startswith("/rot/sim/")
-        assert list(replay.objective_values) == counted[(optimum, replay.scenario)]
+        assert replay.worker.startswith("/rot/sim/")
+        assert list(replay.objective_values) == counted[(replay.design_id, replay.scenario)]
 
 
 def test_extract_is_one_evaluation_on_simulated_time(run, tmp_path, graph_env,
