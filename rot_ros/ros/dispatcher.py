@@ -16,8 +16,8 @@ again, on any worker, when
 - the goal gets no answer within :data:`GOAL_RESPONSE_TIMEOUT` (request or answer lost),
 - no result came within the job's timeout (the goal is then cancelled);
 
-after ``max_attempts`` failed attempts (a rejection or a forgotten goal is no failure) it
-ends with a ``timeout`` (or ``error``) result.
+after ``max_attempts`` failed attempts (a rejection is no failure, nor are the first
+:data:`FORGOTTEN_UNCOUNTED` forgotten goals) it ends with a ``timeout`` (or ``error``) result.
 Each job's result is counted once: the first result for a job wins, later ones (an attempt
 that was given up but finished after all) are ignored.
 
@@ -57,6 +57,8 @@ TICK_PERIOD = 0.1
 """Seconds between two checks of workers and timeouts (events wake the dispatch at once)."""
 REJECT_BACKOFF = 0.5
 """Seconds a worker that rejected a goal is left alone."""
+FORGOTTEN_UNCOUNTED = 2
+"""Attempts of a job whose worker no longer knows the goal that are retried uncounted."""
 GOAL_RESPONSE_TIMEOUT = 15.0
 """Seconds to wait for a worker to accept or reject a goal before trying again."""
 
@@ -138,6 +140,7 @@ class _Attempt:
 class _JobState:
     job: Job
     failures: int = 0
+    forgotten: int = 0  # attempts whose worker no longer knew the goal
     last_failure: str = ""
     attempts: list[_Attempt] = field(default_factory=list)
 
@@ -500,11 +503,15 @@ class Dispatcher:
             if attempt.job.key not in self._results:
                 self._count(attempt.job.key, result)
             return
-        if status == GoalStatus.STATUS_UNKNOWN and response is not None:
+        state = self._jobs[attempt.job.key]
+        if (status == GoalStatus.STATUS_UNKNOWN and response is not None
+                and state.forgotten < FORGOTTEN_UNCOUNTED):
             # the worker answered that it does not know the goal: its result expired before
             # it was asked for (a stalled client), or the worker restarted; not the design's
-            # fault, so it is tried again without counting a failure
+            # fault, so it is tried again without counting a failure (a few times: a worker
+            # that always forgets must not keep the job going round)
             if not attempt.given_up:
+                state.forgotten += 1
                 self._finish(attempt)
                 self._retry(attempt.job.key)
             return

@@ -1,0 +1,76 @@
+"""The dispatcher in process: a job whose worker no longer knows its goal when the result is
+asked for is sent again, first without counting a failure, and a worker that always
+forgets does not keep the job going round."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import pytest
+from action_msgs.msg import GoalStatus
+from rclpy.node import Node
+
+from rot_interfaces.action import Evaluate
+from rot_ros.ros.convert import DesignSpec
+from rot_ros.ros.dispatcher import FORGOTTEN_UNCOUNTED, Dispatcher, Job
+from rot_ros.ros.evaluation_server import EvaluationServer
+from rot_ros.scenario.loader import load_scenario
+
+SCENARIO = "FORGET"  # scenario C under an id no other test's worker serves
+
+
+def _forgetful_worker(ros, forgotten: int):
+    """A worker of :data:`SCENARIO` that answers its first ``forgotten`` result requests
+    "unknown goal", as a server does once a result has expired."""
+    node = Node("forgetful_worker", namespace="/rot/test/forget", context=ros.context)
+    server = EvaluationServer(node, dataclasses.replace(load_scenario("C"), id=SCENARIO), 0,
+                              constraints=None, telemetry=None, heartbeat_period=0.5)
+    action = server._server  # the rclpy server inside (test only)
+    remember = action._execute_get_result_request
+    asked = [0]
+
+    async def forget_first(request_header_and_message) -> None:
+        asked[0] += 1
+        if asked[0] > forgotten:
+            await remember(request_header_and_message)
+            return
+        header, _ = request_header_and_message
+        action._handle.send_result_response(
+            header, Evaluate.Impl.GetResultService.Response(status=GoalStatus.STATUS_UNKNOWN))
+
+    action._execute_get_result_request = forget_first
+    ros.executor.add_node(node)
+
+    def close() -> None:
+        ros.executor.remove_node(node)
+        server.close(timeout=5.0)
+        node.destroy_node()
+
+    return asked, close
+
+
+@pytest.mark.parametrize("forgotten, status, attempts", [
+    (1, "ok", 2),  # forgotten once: sent again, counted when it comes
+    (100, "error", FORGOTTEN_UNCOUNTED + 3),  # always: then failures, 3 attempts at most
+])
+def test_a_forgotten_goal_is_sent_again(ros, forgotten, status, attempts) -> None:
+    asked, close = _forgetful_worker(ros, forgotten)
+    node = Node("dispatching", namespace="/rot/test", context=ros.context)
+    dispatcher = Dispatcher(node, max_attempts=3)
+    ros.executor.add_node(node)
+    try:
+        assert not dispatcher.wait_for_workers([SCENARIO], 20.0)
+        job = Job(DesignSpec("nominal", 0, "exomars", {}), SCENARIO, timeout=60.0)
+        dispatcher.submit([job])
+        result = dispatcher.wait_all([job.key], timeout=60.0)[job.key].result
+        assert str(result.status) == status
+        assert dispatcher.stats.dispatched == asked[0] == attempts
+        if status == "error":
+            assert "status 0" in result.message  # STATUS_UNKNOWN
+        else:
+            assert dispatcher.stats.retried == 0 and result.objectives
+    finally:
+        dispatcher.close()
+        ros.executor.remove_node(node)
+        node.destroy_node()
+        close()
