@@ -148,14 +148,16 @@ class _Worker:
         probe = Evaluate.Goal(design=NOMINAL, scenario="__probe__")
         for _ in range(20):
             with contextlib.suppress(TimeoutError):
-                _wait(self.in_group(lambda: self.client.send_goal_async(probe)), 3.0)
+                self._goal_handle(probe, 3.0)
                 return
         raise TimeoutError(f"the sim node of {self.scenario} answers no goal")
 
+    def _goal_handle(self, goal: Evaluate.Goal, timeout: float):
+        return _wait(self.in_group(lambda: self.client.send_goal_async(goal)), timeout)
+
     def send(self, goal: Evaluate.Goal):
         """Send a goal; return the future of its result once it is accepted."""
-        handle = _wait(self.in_group(lambda: self.client.send_goal_async(goal)), 60.0)
-        return self.in_group(handle.get_result_async)
+        return self.in_group(self._goal_handle(goal, 60.0).get_result_async)
 
     def round_trips(self, goal: Evaluate.Goal, repeats: int) -> dict[str, float]:
         """One goal at a time, each right after an in-process evaluation, so that a change

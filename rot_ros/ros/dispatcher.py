@@ -396,7 +396,7 @@ class Dispatcher:
             return  # another attempt still runs
         if state.failures < self.max_attempts:
             self.stats.retried += 1
-            self._pending.appendleft(key)
+            self._retry(key)
             self.node.get_logger().warning(f"{key[0]} in {key[1]}: {reason}; retrying")
         else:
             self._count(key, WorkerResult(

@@ -164,6 +164,38 @@ def evaluate_goal(scenario: str, design_id: str = "nominal", concept: str = "exo
                          scenario=scenario, telemetry=telemetry)
 
 
+@contextlib.contextmanager
+def in_process_server(ros: RosHarness, label: str, scenario=None, *,
+                      telemetry_rate_hz: float = 0.0, **server_options) -> Iterator:
+    """An :class:`~rot_ros.ros.evaluation_server.EvaluationServer` on a node of this process
+    (``/rot/test/<label>``, spun by ``ros``), stopped and destroyed on exit.
+
+    Args:
+        ros: The harness whose executor spins the node.
+        label: Names the node (``<label>_worker``) and its namespace.
+        scenario: The hosted scenario (C when None).
+        telemetry_rate_hz: Telemetry rate (0: no telemetry publisher).
+        **server_options: More keyword arguments of the server (heartbeat period, ...).
+    """
+    from rot_ros.ros.evaluation_server import EvaluationServer
+    from rot_ros.ros.telemetry import RoverTelemetry
+    from rot_ros.scenario.loader import load_scenario
+
+    node = Node(f"{label}_worker", namespace=f"/rot/test/{label}", context=ros.context)
+    telemetry = (RoverTelemetry(node, node.get_namespace(), telemetry_rate_hz)
+                 if telemetry_rate_hz > 0.0 else None)
+    server_options.setdefault("heartbeat_period", 1.0)
+    server = EvaluationServer(node, scenario or load_scenario("C"), 0, constraints=None,
+                              telemetry=telemetry, **server_options)
+    ros.executor.add_node(node)
+    try:
+        yield server
+    finally:
+        ros.executor.remove_node(node)
+        server.close(timeout=5.0)
+        node.destroy_node()
+
+
 PROBE_SCENARIO = "__probe__"
 """A scenario no sim node serves: a goal for it gets an error result at once."""
 PROBE_WAIT_S = 3.0

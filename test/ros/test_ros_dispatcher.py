@@ -9,27 +9,24 @@ import dataclasses
 import pytest
 from action_msgs.msg import GoalStatus
 from rclpy.node import Node
+from ros_helpers import in_process_server
 
 from rot_interfaces.action import Evaluate
 from rot_ros.ros.convert import DesignSpec
 from rot_ros.ros.dispatcher import FORGOTTEN_UNCOUNTED, Dispatcher, Job
-from rot_ros.ros.evaluation_server import EvaluationServer
 from rot_ros.scenario.loader import load_scenario
 
 SCENARIO = "FORGET"  # scenario C under an id no other test's worker serves
 
 
-def _forgetful_worker(ros, forgotten: int):
-    """A worker of :data:`SCENARIO` that answers its first ``forgotten`` result requests
-    "unknown goal", as a server does once a result has expired."""
-    node = Node("forgetful_worker", namespace="/rot/test/forget", context=ros.context)
-    server = EvaluationServer(node, dataclasses.replace(load_scenario("C"), id=SCENARIO), 0,
-                              constraints=None, telemetry=None, heartbeat_period=0.5)
+def _forget_first(server, forgotten: int) -> list[int]:
+    """Make ``server`` answer its first ``forgotten`` result requests "unknown goal", as a
+    server does once a result has expired; return the count of requests (a one-item list)."""
     action = server._server  # the rclpy server inside (test only)
     remember = action._execute_get_result_request
     asked = [0]
 
-    async def forget_first(request_header_and_message) -> None:
+    async def forgetting(request_header_and_message) -> None:
         asked[0] += 1
         if asked[0] > forgotten:
             await remember(request_header_and_message)
@@ -38,15 +35,8 @@ def _forgetful_worker(ros, forgotten: int):
         action._handle.send_result_response(
             header, Evaluate.Impl.GetResultService.Response(status=GoalStatus.STATUS_UNKNOWN))
 
-    action._execute_get_result_request = forget_first
-    ros.executor.add_node(node)
-
-    def close() -> None:
-        ros.executor.remove_node(node)
-        server.close(timeout=5.0)
-        node.destroy_node()
-
-    return asked, close
+    action._execute_get_result_request = forgetting
+    return asked
 
 
 @pytest.mark.parametrize("forgotten, status, attempts", [
@@ -54,23 +44,24 @@ def _forgetful_worker(ros, forgotten: int):
     (100, "error", FORGOTTEN_UNCOUNTED + 3),  # always: then failures, 3 attempts at most
 ])
 def test_a_forgotten_goal_is_sent_again(ros, forgotten, status, attempts) -> None:
-    asked, close = _forgetful_worker(ros, forgotten)
-    node = Node("dispatching", namespace="/rot/test", context=ros.context)
-    dispatcher = Dispatcher(node, max_attempts=3)
-    ros.executor.add_node(node)
-    try:
-        assert not dispatcher.wait_for_workers([SCENARIO], 20.0)
-        job = Job(DesignSpec("nominal", 0, "exomars", {}), SCENARIO, timeout=60.0)
-        dispatcher.submit([job])
-        result = dispatcher.wait_all([job.key], timeout=60.0)[job.key].result
-        assert str(result.status) == status
-        assert dispatcher.stats.dispatched == asked[0] == attempts
-        if status == "error":
-            assert "status 0" in result.message  # STATUS_UNKNOWN
-        else:
-            assert dispatcher.stats.retried == 0 and result.objectives
-    finally:
-        dispatcher.close()
-        ros.executor.remove_node(node)
-        node.destroy_node()
-        close()
+    scenario = dataclasses.replace(load_scenario("C"), id=SCENARIO)
+    with in_process_server(ros, "forgetful", scenario, heartbeat_period=0.5) as server:
+        asked = _forget_first(server, forgotten)
+        node = Node("dispatching", namespace="/rot/test", context=ros.context)
+        dispatcher = Dispatcher(node, max_attempts=3)
+        ros.executor.add_node(node)
+        try:
+            assert not dispatcher.wait_for_workers([SCENARIO], 20.0)
+            job = Job(DesignSpec("nominal", 0, "exomars", {}), SCENARIO, timeout=60.0)
+            dispatcher.submit([job])
+            result = dispatcher.wait_all([job.key], timeout=60.0)[job.key].result
+            assert str(result.status) == status
+            assert dispatcher.stats.dispatched == asked[0] == attempts
+            if status == "error":
+                assert "status 0" in result.message  # STATUS_UNKNOWN
+            else:
+                assert dispatcher.stats.retried == 0 and result.objectives
+        finally:
+            dispatcher.close()
+            ros.executor.remove_node(node)
+            node.destroy_node()

@@ -4,20 +4,18 @@ simulating a design again."""
 
 from __future__ import annotations
 
+import contextlib
 import threading
 import time
 
 from action_msgs.msg import GoalStatus
 from nav_msgs.msg import Odometry
-from rclpy.node import Node
-from ros_helpers import connect_evaluate_client, evaluate_goal, run_goal
+from ros_helpers import connect_evaluate_client, evaluate_goal, in_process_server, run_goal
 
 from rot_interfaces.action import Evaluate
 from rot_interfaces.msg import WorkerStatus
 from rot_ros.ros import names, qos
-from rot_ros.ros.evaluation_server import RESULT_KEPT_S, EvaluationServer
-from rot_ros.ros.telemetry import RoverTelemetry
-from rot_ros.scenario.loader import load_scenario
+from rot_ros.ros.evaluation_server import RESULT_KEPT_S
 from rot_ros.sim.evaluate import evaluate
 from rot_ros.sim.result import EvaluationResult
 from rot_ros.sim.retained import RetainedRuns
@@ -36,92 +34,75 @@ def test_heartbeat_stops_while_an_evaluation_hangs_and_resumes_after(ros) -> Non
         moving.set()
         return evaluate(*args, **kwargs)
 
-    node = Node("hanging_worker", namespace="/rot/test/hang", context=ros.context)
-    server = EvaluationServer(node, load_scenario("C"), 0, constraints=None, telemetry=None,
-                              heartbeat_period=HEARTBEAT, stall_timeout=STALL,
-                              evaluator=hanging_then_moving)
-    ros.executor.add_node(node)
-    beats: list[tuple[float, str]] = []
-    subscription = ros.node.create_subscription(
-        WorkerStatus, names.WORKERS_TOPIC,
-        lambda msg: beats.append((time.monotonic(), msg.state))
-        if msg.node_name == node.get_fully_qualified_name() else None,
-        qos.latched())
-    client = ros.action_client(Evaluate, "/rot/test/hang/evaluate")
-    try:
-        assert client.wait_for_server(timeout_sec=20.0)
-        ros.wait_for(lambda: beats, 10.0, "the first heartbeat")
-        handle = ros.send_goal(client, evaluate_goal("C"), 10.0)
-        assert handle.accepted
-        ros.wait_for(lambda: any(state == "busy" for _, state in beats), 5.0, "busy")
-        # a long hang: after the stall timeout nothing more is heard of the worker
-        time.sleep(STALL + 1.5)
-        last = beats[-1][0]
-        time.sleep(1.0)
-        assert beats[-1][0] == last, "the heartbeat went on while the evaluation hung"
-        assert time.monotonic() - last > 1.0
-        # once it moves again, the worker is heard again and the result comes
-        release.set()
-        response = ros.goal_result(handle, 60.0)
-        assert response.result.result.status == "ok"
-        assert moving.is_set()
-        ros.wait_for(lambda: beats[-1][0] > last + 0.5 and beats[-1][1] == "idle", 10.0,
-                     "the heartbeat after the hang")
-    finally:
-        release.set()
-        client.destroy()
-        ros.node.destroy_subscription(subscription)
-        ros.executor.remove_node(node)
-        server.close(timeout=5.0)
-        node.destroy_node()
+    with in_process_server(ros, "hang", heartbeat_period=HEARTBEAT, stall_timeout=STALL,
+                           evaluator=hanging_then_moving) as server:
+        name = server.node.get_fully_qualified_name()
+        beats: list[tuple[float, str]] = []
+        subscription = ros.node.create_subscription(
+            WorkerStatus, names.WORKERS_TOPIC,
+            lambda msg: beats.append((time.monotonic(), msg.state))
+            if msg.node_name == name else None,
+            qos.latched())
+        client = ros.action_client(Evaluate, "/rot/test/hang/evaluate")
+        try:
+            assert client.wait_for_server(timeout_sec=20.0)
+            ros.wait_for(lambda: beats, 10.0, "the first heartbeat")
+            handle = ros.send_goal(client, evaluate_goal("C"), 10.0)
+            assert handle.accepted
+            ros.wait_for(lambda: any(state == "busy" for _, state in beats), 5.0, "busy")
+            # a long hang: after the stall timeout nothing more is heard of the worker
+            time.sleep(STALL + 1.5)
+            last = beats[-1][0]
+            time.sleep(1.0)
+            assert beats[-1][0] == last, "the heartbeat went on while the evaluation hung"
+            assert time.monotonic() - last > 1.0
+            # once it moves again, the worker is heard again and the result comes
+            release.set()
+            response = ros.goal_result(handle, 60.0)
+            assert response.result.result.status == "ok"
+            assert moving.is_set()
+            ros.wait_for(lambda: beats[-1][0] > last + 0.5 and beats[-1][1] == "idle", 10.0,
+                         "the heartbeat after the hang")
+        finally:
+            release.set()
+            client.destroy()
+            ros.node.destroy_subscription(subscription)
 
 
 def test_a_result_is_kept_for_its_time_then_forgotten(ros) -> None:
-    node = Node("forgetting_worker", namespace="/rot/test/forget", context=ros.context)
-    server = EvaluationServer(node, load_scenario("C"), 0, constraints=None, telemetry=None,
-                              heartbeat_period=1.0)
-    ros.executor.add_node(node)
-    client = connect_evaluate_client(ros, "/rot/test/forget/evaluate")
-    try:
-        # a goal for another scenario ends at once (with an error result)
-        early = ros.send_goal(client, evaluate_goal("D"), 10.0)
-        late = ros.send_goal(client, evaluate_goal("D"), 10.0)
-        time.sleep(RESULT_KEPT_S / 2.0)
-        kept = ros.goal_result(early, 10.0)
-        assert kept.status == GoalStatus.STATUS_SUCCEEDED
-        assert "serves scenario 'C'" in kept.result.result.message
-        time.sleep(RESULT_KEPT_S + 1.0)
-        # asked for too late: unknown (the optimizer then sends the job again)
-        assert ros.goal_result(late, 10.0).status == GoalStatus.STATUS_UNKNOWN
-    finally:
-        client.destroy()
-        ros.executor.remove_node(node)
-        server.close(timeout=5.0)
-        node.destroy_node()
+    with in_process_server(ros, "forget"):
+        client = connect_evaluate_client(ros, "/rot/test/forget/evaluate")
+        try:
+            # a goal for another scenario ends at once (with an error result)
+            early = ros.send_goal(client, evaluate_goal("D"), 10.0)
+            late = ros.send_goal(client, evaluate_goal("D"), 10.0)
+            time.sleep(RESULT_KEPT_S / 2.0)
+            kept = ros.goal_result(early, 10.0)
+            assert kept.status == GoalStatus.STATUS_SUCCEEDED
+            assert "serves scenario 'C'" in kept.result.result.message
+            time.sleep(RESULT_KEPT_S + 1.0)
+            # asked for too late: unknown (the optimizer then sends the job again)
+            assert ros.goal_result(late, 10.0).status == GoalStatus.STATUS_UNKNOWN
+        finally:
+            client.destroy()
 
 
+@contextlib.contextmanager
 def _serve_with_telemetry(ros, label: str, budget: int, evaluator):
-    """An in-process server of scenario C with telemetry at 10 Hz, and what it publishes."""
-    node = Node(f"{label}_worker", namespace=f"/rot/test/{label}", context=ros.context)
-    telemetry = RoverTelemetry(node, node.get_namespace(), 10.0)
-    server = EvaluationServer(node, load_scenario("C"), 0, constraints=None,
-                              telemetry=telemetry, heartbeat_period=1.0, evaluator=evaluator,
-                              retained=RetainedRuns(budget))
-    ros.executor.add_node(node)
-    odom: list[Odometry] = []
-    subscription = ros.node.create_subscription(Odometry, f"/rot/test/{label}/odom",
-                                                odom.append, qos.telemetry(1000))
-    client = connect_evaluate_client(ros, f"/rot/test/{label}/evaluate")
-    ros.wait_for(telemetry.watched, 10.0, "the odometry subscription")
-
-    def close() -> None:
-        client.destroy()
-        ros.node.destroy_subscription(subscription)
-        ros.executor.remove_node(node)
-        server.close(timeout=5.0)
-        node.destroy_node()
-
-    return server, client, odom, close
+    """An in-process server of scenario C with telemetry at 10 Hz, a client, and the
+    odometry it publishes."""
+    with in_process_server(ros, label, telemetry_rate_hz=10.0, evaluator=evaluator,
+                           retained=RetainedRuns(budget)) as server:
+        odom: list[Odometry] = []
+        subscription = ros.node.create_subscription(Odometry, f"/rot/test/{label}/odom",
+                                                    odom.append, qos.telemetry(1000))
+        client = connect_evaluate_client(ros, f"/rot/test/{label}/evaluate")
+        try:
+            ros.wait_for(server.telemetry.watched, 10.0, "the odometry subscription")
+            yield server, client, odom
+        finally:
+            client.destroy()
+            ros.node.destroy_subscription(subscription)
 
 
 def test_a_telemetry_goal_for_a_design_run_before_publishes_the_kept_run(ros) -> None:
@@ -132,8 +113,8 @@ def test_a_telemetry_goal_for_a_design_run_before_publishes_the_kept_run(ros) ->
         return evaluate(concept, parameters, *args, **kwargs)
 
     design = {"wheel_radius": 0.13, "vehicle_track": 0.95}
-    kept_server, client, replayed, close = _serve_with_telemetry(ros, "kept", 10**7, counting)
-    try:
+    with _serve_with_telemetry(ros, "kept", 10**7, counting) as (kept_server, client,
+                                                                  replayed):
         _, plain = run_goal(ros, client, evaluate_goal("C", "d1", parameters=design))
         assert len(simulated) == 1 and not replayed  # no telemetry asked for
         _, again = run_goal(ros, client, evaluate_goal("C", "d1", parameters=design,
@@ -146,17 +127,12 @@ def test_a_telemetry_goal_for_a_design_run_before_publishes_the_kept_run(ros) ->
         assert len(simulated) == 2 and kept_server.replayed == 1  # not kept: simulated
         count = round(10.0 * plain.result.result.sim_time)  # telemetry at 10 Hz
         ros.wait_for(lambda: len(replayed) >= 2 * count - 2, 10.0, "both runs' odometry")
-    finally:
-        close()
 
     # the same design simulated afresh, with telemetry: the replay showed that very run
-    _, fresh_client, fresh, close = _serve_with_telemetry(ros, "fresh", 0, counting)
-    try:
+    with _serve_with_telemetry(ros, "fresh", 0, counting) as (_, fresh_client, fresh):
         run_goal(ros, fresh_client, evaluate_goal("C", "d1", parameters=design, telemetry=True))
         assert len(simulated) == 3
         ros.wait_for(lambda: len(fresh) >= count - 1, 10.0, "the fresh run's odometry")
-    finally:
-        close()
     poses = [(m.pose.pose.position.x, m.pose.pose.position.z, m.twist.twist.linear.x)
              for m in fresh]
     assert [(m.pose.pose.position.x, m.pose.pose.position.z, m.twist.twist.linear.x)
