@@ -54,7 +54,15 @@ def coarsened(relief: Relief, max_triangles: int = MAX_TERRAIN_TRIANGLES) -> Rel
     return Relief(relief.heights[::stride, ::stride], relief.cell * stride, relief.origin)
 
 
-def terrain_marker(relief: Relief, frame_id: str, stamp: Time, *, soft: bool) -> Marker:
+def terrain_vertices(relief: Relief) -> np.ndarray:
+    """The relief's closed mesh as a triangle list: (3 x triangles, 3) vertices [m], relative
+    to the relief's origin, under :data:`MAX_TERRAIN_TRIANGLES` on top."""
+    mesh = coarsened(Relief(relief.heights, relief.cell)).to_trimesh()
+    return np.asarray(mesh.vertices[mesh.faces.reshape(-1)], dtype=float)
+
+
+def terrain_marker(relief: Relief, frame_id: str, stamp: Time, *, soft: bool,
+                   vertices: np.ndarray | None = None) -> Marker:
     """The relief as a closed triangle mesh.
 
     Args:
@@ -62,14 +70,14 @@ def terrain_marker(relief: Relief, frame_id: str, stamp: Time, *, soft: bool) ->
         frame_id: Frame of the relief's world coordinates (``odom``).
         stamp: Header stamp.
         soft: Deformable ground (sand colour) rather than rigid (rock grey).
+        vertices: The triangle list's points, when made already
+            (:func:`terrain_vertices`).
 
     Returns:
         A ``TRIANGLE_LIST`` marker, namespace ``terrain``. Its points are relative to the
         relief's origin, which is the marker's pose: the same heights at another origin
         (a design's own placement of the scenario) are the same points in another pose.
     """
-    local = Relief(relief.heights, relief.cell)
-    mesh = coarsened(local).to_trimesh()
     marker = Marker(ns="terrain", id=0, type=Marker.TRIANGLE_LIST, action=Marker.ADD)
     marker.header.frame_id = frame_id
     marker.header.stamp = stamp
@@ -77,7 +85,7 @@ def terrain_marker(relief: Relief, frame_id: str, stamp: Time, *, soft: bool) ->
     marker.pose.orientation.w = 1.0
     marker.scale.x = marker.scale.y = marker.scale.z = 1.0
     marker.color = TERRAIN_SOFT if soft else TERRAIN_RIGID
-    marker.points = _points(mesh.vertices[mesh.faces.reshape(-1)])
+    marker.points = _points(terrain_vertices(relief) if vertices is None else vertices)
     return marker
 
 

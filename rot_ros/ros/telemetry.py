@@ -52,7 +52,8 @@ from rot_ros.record.topics import RECORDER_NAME
 from rot_ros.ros import names, qos
 from rot_ros.ros.convert import time_msg
 from rot_ros.ros.frames import FrameTree, Transform, quaternion_conjugate, rotate_vector
-from rot_ros.ros.markers import delete_all, rut_grid_marker, rut_track_markers, terrain_marker
+from rot_ros.ros.markers import delete_all, rut_grid_marker, rut_track_markers
+from rot_ros.ros.terrain_message import TerrainMessage
 from rot_ros.rovers import WHEEL_ORDER, RoverModel
 from rot_ros.sim.trace import Sample
 from rot_ros.terrain import Relief
@@ -208,7 +209,7 @@ class RoverTelemetry:
         # the same for every design (placed at the design's own origin, the marker's pose),
         # and the mesh takes up to a hundred milliseconds to build
         self._terrain_of: tuple[bytes, float, bool] | None = None
-        self._terrain_marker: Marker | None = None
+        self._terrain_message: TerrainMessage | None = None
 
     def _topic(self, name: str) -> str:
         return f"{self.namespace}/{name}"
@@ -283,13 +284,10 @@ class RoverTelemetry:
         self._ruts.publish(MarkerArray(markers=[delete_all(WORLD_FRAME, stamp, "ruts")]))
         if relief is not None:
             shown = (relief.heights.tobytes(), relief.cell, soft)
-            if self._terrain_marker is None or shown != self._terrain_of:
-                self._terrain_marker = terrain_marker(relief, WORLD_FRAME, stamp, soft=soft)
+            if self._terrain_message is None or shown != self._terrain_of:
+                self._terrain_message = TerrainMessage(relief, WORLD_FRAME, soft=soft)
                 self._terrain_of = shown
-            self._terrain_marker.header.stamp = stamp
-            position = self._terrain_marker.pose.position
-            position.x, position.y = relief.origin
-            self._terrain.publish(MarkerArray(markers=[self._terrain_marker]))
+            self._terrain.publish(self._terrain_message.payload(stamp, relief.origin))
 
     def observe(self, sample: Sample, grid: SoilGrid | None = None,
                 relief: Relief | None = None) -> bool:
