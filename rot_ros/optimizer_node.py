@@ -15,13 +15,15 @@ generation on ``/rot/generations`` (all transient-local, so late joiners get the
 run), writes ``checkpoint.json`` after each generation and
 ``summary.json`` at the end (also when interrupted) into ``out``, and exits.
 
-Telemetry (parameter ``telemetry``): ``none``; ``nominal+best`` (default), after the last
-generation the nominal and the selected optimum
-(:func:`rot_ros.optimize.selection.selected_optimum`) are replayed in every scenario with
-telemetry (a worker that still keeps the run publishes that, else it simulates it again;
-the nominal's own jobs run without, so that the study does not wait for its telemetry),
-their results going to ``/rot/replays`` (not counted; only when a recorder, or another
-subscriber of ``/rot/replays``, is on the graph); ``all``, every job asks for telemetry.
+Telemetry (parameter ``telemetry``): ``none``; ``nominal+best`` (default), the nominal and
+the selected optimum (:func:`rot_ros.optimize.selection.selected_optimum`) are replayed in
+every scenario with telemetry (a worker that still keeps the run publishes that, else it
+simulates it again), their results going to ``/rot/replays`` (not counted; only when a
+recorder, or another subscriber of ``/rot/replays``, is on the graph). The nominal's own
+jobs run without telemetry, so that the study does not wait for it; its replay in a
+scenario is sent while the study runs when a core is free for it (the scenario's workers
+have run out of the generation's jobs and fewer workers than cores still run), else after
+the last generation, with the optimum's. ``all``: every job asks for telemetry.
 With ``record:=true`` (a recorder was started with the run) the node waits for the recorder
 before the nominal, so that nothing is published before it listens.
 
@@ -43,6 +45,7 @@ import traceback
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 
+from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
 from rclpy.duration import Duration
 from rclpy.node import Node
 from rclpy.task import Future
@@ -91,6 +94,47 @@ def cpu_cores() -> int:
         return len(os.sched_getaffinity(0))
     except AttributeError:  # not Linux
         return os.cpu_count() or 1
+
+
+@dataclasses.dataclass(frozen=True)
+class ScenarioLoad:
+    """What a scenario's workers have to do, as the optimizer sees it.
+
+    Attributes:
+        scenario: Scenario id.
+        workers: Its live workers.
+        jobs: Its jobs (counted and replays) submitted without a result yet.
+        nominal_counted: The nominal's result in it is counted.
+        nominal_replayed: The nominal's replay in it was submitted.
+    """
+
+    scenario: str
+    workers: int
+    jobs: int
+    nominal_counted: bool
+    nominal_replayed: bool
+
+
+def nominal_replays_on_free_cores(loads: Sequence[ScenarioLoad], cores: int) -> list[str]:
+    """The scenarios whose nominal replay can take a free core now.
+
+    A scenario qualifies when its workers have nothing left to do and its nominal is
+    counted; a core is free when fewer workers run than there are cores. With no worker
+    running the next generation is about to start, and it goes first.
+
+    Args:
+        loads: Every scenario of the study.
+        cores: CPU cores of the machine.
+
+    Returns:
+        Scenario ids, at most one per free core.
+    """
+    running = sum(min(load.workers, load.jobs) for load in loads)
+    if not running:
+        return []
+    idle = [load.scenario for load in loads
+            if not load.jobs and load.nominal_counted and not load.nominal_replayed]
+    return idle[:max(cores - running, 0)]
 
 
 def parallel_efficiency(evaluation_wall_time: float, wall_time: float, workers: int,
@@ -222,12 +266,17 @@ class OptimizerNode(Node):
         self._descriptions = qos.create_publisher(self, String, ROBOT_DESCRIPTION_TOPIC, qos.log())
         self._replays = qos.create_publisher(self, ResultMsg, REPLAYS_TOPIC, qos.log())
         dispatching = {"heartbeat_timeout": heartbeat_timeout, "max_attempts": max_attempts}
-        self.dispatcher = Dispatcher(self, **dispatching, on_result=self._publish_result)
+        self.dispatcher = Dispatcher(self, **dispatching, on_result=self._on_result)
         # made now, so that it knows the workers when the replays start
         self.replay_dispatcher = Dispatcher(self, **dispatching,
-                                            on_result=self._publish_replay) \
+                                            on_result=self._on_replay) \
             if self.telemetry == "nominal+best" else None
+        self._free_core_check = self.create_guard_condition(
+            self._replay_nominal_on_free_cores, callback_group=MutuallyExclusiveCallbackGroup()
+        ) if self.replay_dispatcher is not None else None
         self.optimization: Optimization | None = None
+        self._nominal_replayed: set[str] = set()  # scenarios its replay was submitted for
+        self._cores = cpu_cores()
         self._started = 0.0
         self._ended: float | None = None
         self._timeouts: dict[str, float] = {}
@@ -312,8 +361,47 @@ class OptimizerNode(Node):
                 return
             time.sleep(0.1)
 
+    def _replay_job(self, optimization: Optimization, design_id: str, scenario: str) -> Job:
+        """The telemetry replay of a counted design in a scenario, for the worker that
+        counted it (it keeps the run while it is alive)."""
+        candidate = optimization.candidate(design_id)
+        design = DesignSpec(candidate.design_id, candidate.generation, self.study.rover,
+                            dict(candidate.parameters))
+        result = self.dispatcher.result_of((design_id, scenario))
+        return Job(design, scenario, self._timeout(scenario), telemetry=True,
+                   worker=result.worker if result is not None else "")
+
+    def _replay_nominal_on_free_cores(self) -> None:
+        """Submit the nominal's replays that a free core can run now.
+
+        While a generation runs, a scenario whose workers have run out of its jobs waits
+        for the slower ones; once fewer workers run than there are cores, its nominal
+        replay takes a core that would stay idle, instead of time after the last
+        generation. Woken by every result (of a job or a replay) through a guard condition,
+        in a callback group of its own: a dispatcher calls back holding its lock, and this
+        takes both dispatchers' locks.
+        """
+        optimization = self.optimization
+        replays = self.replay_dispatcher
+        if (replays is None or optimization is None
+                or len(self._nominal_replayed) == len(self.study.scenarios)):
+            return
+        loads = [ScenarioLoad(
+            scenario=spec.id, workers=len(self.dispatcher.live_workers(spec.id)),
+            jobs=self.dispatcher.open_jobs(spec.id) + replays.open_jobs(spec.id),
+            nominal_counted=self.dispatcher.result_of((NOMINAL_ID, spec.id)) is not None,
+            nominal_replayed=spec.id in self._nominal_replayed)
+            for spec in self.study.scenarios]
+        scenarios = nominal_replays_on_free_cores(loads, self._cores)
+        if not scenarios or not self._replays_watched():
+            return
+        self._nominal_replayed.update(scenarios)
+        replays.submit([self._replay_job(optimization, NOMINAL_ID, scenario)
+                        for scenario in scenarios])
+
     def _replay_with_telemetry(self, optimization: Optimization) -> None:
-        """Replay the nominal and the selected optimum in every scenario, with telemetry.
+        """Replay the nominal (where not sent already) and the selected optimum in every
+        scenario, with telemetry, and wait for all of them.
 
         The results go to ``/rot/replays``. A worker that keeps the run publishes it; one
         that no longer does simulates it again, and as evaluations are deterministic, a
@@ -326,20 +414,19 @@ class OptimizerNode(Node):
         replayed = list(dict.fromkeys([NOMINAL_ID, *([chosen["design_id"]] if chosen else [])]))
         counted = {d["design_id"]: d["objectives"] for d in optimization.designs()
                    if d["design_id"] in replayed}
-        self.get_logger().info(f"replaying {' and '.join(replayed)} with telemetry")
+        early = sorted(self._nominal_replayed)
+        self.get_logger().info(
+            f"replaying {' and '.join(replayed)} with telemetry" +
+            (f" (the nominal in {', '.join(early)} during the study)" if early else ""))
         assert self.replay_dispatcher is not None
-        jobs = []
-        for design_id in replayed:
-            candidate = optimization.candidate(design_id)
-            design = DesignSpec(candidate.design_id, candidate.generation, self.study.rover,
-                                dict(candidate.parameters))
-            for spec in self.study.scenarios:
-                # on the worker that counted it: it keeps the run (while it is alive)
-                result = self.dispatcher.result_of((design_id, spec.id))
-                jobs.append(Job(design, spec.id, self._timeout(spec.id), telemetry=True,
-                                worker=result.worker if result is not None else ""))
+        # the nominal's replays submitted during the study are not sent again
+        jobs = [self._replay_job(optimization, design_id, spec.id)
+                for design_id in replayed for spec in self.study.scenarios]
+        started = time.monotonic()
         self.replay_dispatcher.submit(jobs)
         results = self.replay_dispatcher.wait_all([job.key for job in jobs], stop=self._stop)
+        self.get_logger().info(f"{len(results)} replays done, "
+                               f"{time.monotonic() - started:.2f} s after the last generation")
         for (design_id, scenario), replay in results.items():
             for name, value in replay.result.objectives.items():
                 value_counted = counted[design_id].get(f"{scenario}.{name}")
@@ -456,11 +543,15 @@ class OptimizerNode(Node):
                                            TIMEOUT_PER_NOMINAL * result.result.wall_time_s)
 
     # -- publishing --------------------------------------------------------------------------
-    def _publish_result(self, result: WorkerResult) -> None:
+    def _on_result(self, result: WorkerResult) -> None:
         self._results.publish(result_to_msg(result.result, result.design_id, result.worker))
+        if self._free_core_check is not None:
+            self._free_core_check.trigger()
 
-    def _publish_replay(self, result: WorkerResult) -> None:
+    def _on_replay(self, result: WorkerResult) -> None:
         self._replays.publish(result_to_msg(result.result, result.design_id, result.worker))
+        if self._free_core_check is not None:
+            self._free_core_check.trigger()
 
     def _publish_summary(self, summary: CoreSummary) -> None:
         names_ = list(summary.best_normalised)

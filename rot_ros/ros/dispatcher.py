@@ -190,6 +190,7 @@ class Dispatcher:
         self._pending: deque[JobKey] = deque()
         self._jobs: dict[JobKey, _JobState] = {}
         self._results: dict[JobKey, WorkerResult] = {}
+        self._open: dict[str, int] = {}  # scenario -> jobs submitted without a result yet
         self._running: set[_Attempt] = set()
         self._events: deque[tuple[str, _Attempt, Future]] = deque()
         self._closed = False
@@ -208,6 +209,8 @@ class Dispatcher:
                     continue
                 self._jobs[job.key] = _JobState(job)
                 self._pending.append(job.key)
+                if job.key not in self._results:
+                    self._open[job.scenario] = self._open.get(job.scenario, 0) + 1
         self._wake.trigger()
 
     def record(self, key: JobKey, result: WorkerResult) -> None:
@@ -239,6 +242,11 @@ class Dispatcher:
                     break
                 self._condition.wait(min(remaining, 0.2))
             return {k: self._results[k] for k in wanted if k in self._results}
+
+    def open_jobs(self, scenario: str) -> int:
+        """Jobs of a scenario submitted and still without a result."""
+        with self._condition:
+            return self._open.get(scenario, 0)
 
     def result_of(self, key: JobKey) -> WorkerResult | None:
         """The counted result of a job, if it has one."""
@@ -535,6 +543,8 @@ class Dispatcher:
 
     def _count(self, key: JobKey, result: WorkerResult) -> None:
         self._results[key] = result
+        if key in self._jobs:
+            self._open[key[1]] -= 1
         self.stats.results += 1
         self.stats.evaluation_wall_time += result.result.wall_time_s
         if self.on_result is not None:

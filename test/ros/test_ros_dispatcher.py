@@ -54,8 +54,12 @@ def test_a_forgotten_goal_is_sent_again(ros, forgotten, status, attempts) -> Non
             assert not dispatcher.wait_for_workers([SCENARIO], 20.0)
             job = Job(DesignSpec("nominal", 0, "exomars", {}), SCENARIO, timeout=60.0)
             dispatcher.submit([job])
+            assert dispatcher.open_jobs(SCENARIO) == 1 and dispatcher.open_jobs("other") == 0
             result = dispatcher.wait_all([job.key], timeout=60.0)[job.key].result
             assert str(result.status) == status
+            assert dispatcher.open_jobs(SCENARIO) == 0  # ended: tried again or not
+            dispatcher.submit([job])  # done already: not a job again
+            assert dispatcher.open_jobs(SCENARIO) == 0
             assert dispatcher.stats.dispatched == asked[0] == attempts
             if status == "error":
                 assert "status 0" in result.message  # STATUS_UNKNOWN
