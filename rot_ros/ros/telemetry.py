@@ -69,6 +69,11 @@ RUTS_PERIOD = 1.0
 FORCE_ARROW_SCALE = 0.002
 """Length [m] of a contact force arrow per newton."""
 FORCE_COLOR = (0.9, 0.15, 0.1, 1.0)
+RUNS_LATCHED = 10
+"""Runs whose design, URDF, static frames and terrain a publisher keeps (latched). With one,
+a run's first messages were gone before a busy recorder took them when the next run began
+0.1 s later (policy ``all``: 6 of 13 designs recorded); ten give it as long as the sampled
+topics' depth does."""
 TELEMETRY_DEPTH = 1000
 """Samples kept per telemetry publisher for a subscriber that lags (e.g. a recorder): a run
 publishes faster than real time, a long one at 10 Hz in a fraction of a second."""
@@ -177,11 +182,12 @@ class RoverTelemetry:
         self.namespace = namespace.rstrip("/")
         self.period = 1.0 / rate_hz if rate_hz > 0.0 else math.inf
         topic = self._topic
-        self._design = qos.create_publisher(node, Design, topic("design"), qos.latched())
+        per_run = qos.latched(RUNS_LATCHED)
+        self._design = qos.create_publisher(node, Design, topic("design"), per_run)
         self._description = qos.create_publisher(node, String, topic("robot_description"),
-                                                  qos.latched())
-        self._tf_static = qos.create_publisher(node, TFMessage, topic("tf_static"), qos.latched())
-        self._terrain = qos.create_publisher(node, MarkerArray, topic("terrain"), qos.latched())
+                                                  per_run)
+        self._tf_static = qos.create_publisher(node, TFMessage, topic("tf_static"), per_run)
+        self._terrain = qos.create_publisher(node, MarkerArray, topic("terrain"), per_run)
         sampled = qos.telemetry(TELEMETRY_DEPTH)
         self._odom = qos.create_publisher(node, Odometry, topic("odom"), sampled)
         self._joints = qos.create_publisher(node, JointState, topic("joint_states"), sampled)

@@ -249,3 +249,27 @@ def test_a_killed_recorder_s_file_is_recovered(tmp_path, processes, ros, graph_e
     assert texts == [f"urdf {k}" for k in range(50)]
     info = rot(["mcap", "info", str(fixed)], graph_env)
     assert info.returncode == 0 and "/rot/robot_description" in info.stdout
+
+
+def test_with_telemetry_all_every_evaluation_is_recorded_whole(tmp_path, graph_env,
+                                                                 domain_id) -> None:
+    # short runs back to back: scenario C's last 0.1 s each
+    scenarios = ["C", "F"]
+    study = write_study(tmp_path / "all.yaml", scenarios, population=6, generations=1, seed=4)
+    out = tmp_path / "out"
+    result = rot(["optimize", str(study), "--out", str(out), "--domain-id", str(domain_id),
+                  "--quiet", "--telemetry", "all"], graph_env)
+    assert result.returncode == 0, result.stderr
+    messages = decoded_messages(out / "run.mcap")
+    simulated = {}
+    for topic, message, *_ in messages:
+        if topic == "/rot/results" and message.worker:
+            simulated.setdefault(message.scenario, []).append(message.design_id)
+    for scenario in scenarios:
+        namespace = f"/rot/sim/{scenario}/w0"
+        evaluated = sorted(simulated[scenario])
+        assert len(evaluated) >= 5
+        for topic in ("design", "robot_description", "tf_static", "terrain"):
+            count = sum(t == f"{namespace}/{topic}" for t, *_ in messages)
+            assert count == len(evaluated), f"{topic}: {count} of {len(evaluated)} runs"
+        assert sorted(m.id for t, m, *_ in messages if t == f"{namespace}/design") == evaluated
