@@ -10,9 +10,9 @@ The same study (scenarios C, D, F; ``--population`` designs, 6 by default, x
 - *overhead*: the study's wall time (``summary.json`` ``wall_time_s``: from the first
   dispatch to the end) without a recorder, with the recorder and telemetry ``none``
   (designs, results, heartbeats), and with the recorder and the default ``nominal+best``
-  (also the telemetry replays of the nominal and the selected optimum at the end, published
-  from the sim nodes' kept runs or else simulated again: their number beside the counted
-  evaluations is reported apart);
+  (also the telemetry replays of the nominal and the selected optimum, published from the
+  sim nodes' kept runs or else simulated again: their share of the evaluations, and the
+  time the study waits for them at its end, are reported apart);
 - *size*: the MCAP bytes of each telemetry policy, per counted evaluation, and per
   evaluation with telemetry;
 - *demo*: the MCAP of the demo study (``make demo``) with the default policy.
@@ -82,7 +82,8 @@ def run_graph(study: Path, scenarios: list[str], out: Path, *, record: bool,
     summary = json.loads((out / "summary.json").read_text(encoding="utf-8"))
     figures = {"wall_time_s": summary["wall_time_s"],
                "graph_time_s": time.monotonic() - started,
-               "evaluations": summary["evaluations"]}
+               "evaluations": summary["evaluations"],
+               "replays_after_study_s": summary["replays_after_study_s"]}
     if record:
         info = describe(out / "run.mcap")
         figures["mcap_bytes"] = info.size_bytes
@@ -136,6 +137,12 @@ def bench(skip_demo: bool, repeats: int, population: int = 6, generations: int =
                 "default_policy": runs["recorder_nominal+best"]["wall_time_s"] / plain - 1.0,
                 # the nominal and the selected optimum in every scenario
                 "replay_share_of_evaluations": 2.0 / designs,
+                # the replays that the study waits for at its end (median), as a share
+                "replays_after_study_s": statistics.median(
+                    r["replays_after_study_s"] for r in trials["recorder_nominal+best"]),
+                "replays_after_study_fraction": statistics.median(
+                    r["replays_after_study_s"] / r["wall_time_s"]
+                    for r in trials["recorder_nominal+best"]),
                 "target": OVERHEAD_TARGET,
             },
             "size": sizes,
@@ -171,7 +178,9 @@ def main() -> int:
     overhead = result["overhead"]
     print(f"study {result['study']}: recorder alone {overhead['recorder_only']:+.1%}, "
           f"recorder + nominal+best {overhead['default_policy']:+.1%} (replays: "
-          f"{overhead['replay_share_of_evaluations']:.1%} of the evaluations); target "
+          f"{overhead['replay_share_of_evaluations']:.1%} of the evaluations; the study waits "
+          f"{overhead['replays_after_study_s']:.2f} s for replays at its end, "
+          f"{overhead['replays_after_study_fraction']:.1%} of its wall time); target "
           f"<= {OVERHEAD_TARGET:.0%}")
     for policy, size in result["size"].items():
         print(f"  {policy:<13} {size['mcap_mb']:7.2f} MB, {size['mb_per_evaluation']:.3f} MB "

@@ -277,6 +277,7 @@ class OptimizerNode(Node):
         self.optimization: Optimization | None = None
         self._nominal_replayed: set[str] = set()  # scenarios its replay was submitted for
         self._cores = cpu_cores()
+        self._replays_after_study = 0.0
         self._started = 0.0
         self._ended: float | None = None
         self._timeouts: dict[str, float] = {}
@@ -425,8 +426,9 @@ class OptimizerNode(Node):
         started = time.monotonic()
         self.replay_dispatcher.submit(jobs)
         results = self.replay_dispatcher.wait_all([job.key for job in jobs], stop=self._stop)
-        self.get_logger().info(f"{len(results)} replays done, "
-                               f"{time.monotonic() - started:.2f} s after the last generation")
+        self._replays_after_study = time.monotonic() - started
+        self.get_logger().info(f"{len(results)} replays done, {self._replays_after_study:.2f} "
+                               "s after the last generation")
         for (design_id, scenario), replay in results.items():
             for name, value in replay.result.objectives.items():
                 value_counted = counted[design_id].get(f"{scenario}.{name}")
@@ -584,6 +586,8 @@ class OptimizerNode(Node):
             "retried": stats.retried,
             # telemetry replays of the nominal and the selected optimum (not counted)
             "replays_dispatched": replays.dispatched,
+            # of the wall time, spent on replays after the last generation
+            "replays_after_study_s": self._replays_after_study,
             "interrupted": optimization is None or not optimization.done,
         })
         return data
