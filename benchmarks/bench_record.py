@@ -17,8 +17,10 @@ The same study (scenarios C, D, F; ``--population`` designs, 6 by default, x
   evaluation with telemetry;
 - *demo*: the MCAP of the demo study (``make demo``) with the default policy.
 
-Wall times are medians of ``--repeats`` interleaved runs: a study of a few seconds on a
-shared machine is noisy.
+Wall times are medians of ``--repeats`` interleaved rounds (one run of each configuration
+each): a study of a few seconds on a shared machine is noisy. The ``_paired`` overheads are
+medians of each round's own ratio, which the machine's drift from round to round leaves
+out.
 """
 
 from __future__ import annotations
@@ -97,6 +99,8 @@ def run_graph(study: Path, scenarios: list[str], out: Path, *, record: bool,
 CONFIGURATIONS = {"no_recorder": (False, "none"), "recorder_none": (True, "none"),
                   "recorder_nominal+best": (True, "nominal+best"),
                   "recorder_all": (True, "all")}
+SIZE_ONLY = {"recorder_all"}
+"""Configurations run once, for their MCAP size (their wall time is no target)."""
 
 
 def bench(skip_demo: bool, repeats: int, population: int = 6, generations: int = 2) -> dict:
@@ -108,6 +112,8 @@ def bench(skip_demo: bool, repeats: int, population: int = 6, generations: int =
         trials: dict[str, list[dict]] = {name: [] for name in CONFIGURATIONS}
         for repeat in range(repeats):
             for name, (record, policy) in CONFIGURATIONS.items():
+                if name in SIZE_ONLY and repeat:
+                    continue
                 trials[name].append(run_graph(study, SCENARIOS, base / f"{name}_{repeat}",
                                               record=record, policy=policy))
         runs = {name: {**runs_[-1], "wall_time_s": statistics.median(
@@ -115,6 +121,14 @@ def bench(skip_demo: bool, repeats: int, population: int = 6, generations: int =
                        "wall_times_s": [r["wall_time_s"] for r in runs_]}
                 for name, runs_ in trials.items()}
         plain = runs["no_recorder"]["wall_time_s"]
+
+        def paired(name: str) -> float:
+            # each run against the run without a recorder of the same round: the machine's
+            # speed drifts between rounds more than recording costs
+            return statistics.median(r["wall_time_s"] / p["wall_time_s"] - 1.0
+                                     for r, p in zip(trials[name], trials["no_recorder"],
+                                                     strict=True))
+
         none_bytes = runs["recorder_none"]["mcap_bytes"]
         sizes = {}
         for policy in ("none", "nominal+best", "all"):
@@ -135,6 +149,8 @@ def bench(skip_demo: bool, repeats: int, population: int = 6, generations: int =
             "overhead": {
                 "recorder_only": runs["recorder_none"]["wall_time_s"] / plain - 1.0,
                 "default_policy": runs["recorder_nominal+best"]["wall_time_s"] / plain - 1.0,
+                "recorder_only_paired": paired("recorder_none"),
+                "default_policy_paired": paired("recorder_nominal+best"),
                 # the nominal and the selected optimum in every scenario
                 "replay_share_of_evaluations": 2.0 / designs,
                 # the replays that the study waits for at its end (median), as a share
@@ -176,8 +192,10 @@ def main() -> int:
         print(json.dumps(result, indent=2))
         return 0
     overhead = result["overhead"]
-    print(f"study {result['study']}: recorder alone {overhead['recorder_only']:+.1%}, "
-          f"recorder + nominal+best {overhead['default_policy']:+.1%} (replays: "
+    print(f"study {result['study']}: recorder alone {overhead['recorder_only']:+.1%} "
+          f"(paired {overhead['recorder_only_paired']:+.1%}), recorder + nominal+best "
+          f"{overhead['default_policy']:+.1%} (paired {overhead['default_policy_paired']:+.1%}; "
+          f"replays: "
           f"{overhead['replay_share_of_evaluations']:.1%} of the evaluations; the study waits "
           f"{overhead['replays_after_study_s']:.2f} s for replays at its end, "
           f"{overhead['replays_after_study_fraction']:.1%} of its wall time); target "
