@@ -155,17 +155,32 @@ class RecorderNode(Node):
                 self._ignored.add(topic)
                 self.get_logger().warning(f"not recording {topic} ({types[0]}): {error}")
                 continue
-            self._recorded[topic] = qos.create_subscription(
-                self, message_type, topic, self._writer_of(channel), subscription_qos(profiles),
-                raw=True, callback_group=self._group)
+            subscription = qos.create_subscription(
+                self, message_type, topic, self._writer_of(channel, topic),
+                subscription_qos(profiles), raw=True, callback_group=self._group)
+            self._recorded[topic] = subscription
 
-    def _writer_of(self, channel: int) -> Callable[[bytes, dict], None]:
+    def _writer_of(self, channel: int, topic: str) -> Callable[[bytes, dict], None]:
+        """The callback of a topic: writes its message and every one queued behind it.
+
+        The executor takes one message per subscription each time it wakes, and each wake
+        rebuilds its wait set of some fifty subscriptions (about 1 ms here): a replay's
+        burst of a thousand messages on a dozen topics took a wake per dozen messages.
+        """
         writer = self.writer
 
-        def write(data: bytes, info: dict) -> None:
+        def write_one(data: bytes, info: dict) -> None:
             received = info.get("received_timestamp") or time.time_ns()
             writer.write(channel, data, received, info.get("source_timestamp") or received)
             self.received += 1
+
+        def write(data: bytes, info: dict) -> None:
+            write_one(data, info)
+            subscription = self._recorded[topic]
+            with subscription.handle:
+                while (taken := subscription.handle.take_message(subscription.msg_type,
+                                                                 True)) is not None:
+                    write_one(*taken)
 
         return write
 
