@@ -209,11 +209,16 @@ def test_exits_when_its_parent_dies(processes, graph_env) -> None:
 def test_sigint_stops_cleanly_and_announces_it(processes, ros, heartbeats) -> None:
     process = processes.start("sim_G_w3", node_command("rot_ros.sim_node", {
         "scenario": "G", "worker": 3}))
-    ros.wait_for(lambda: any(h.scenario == "G" for h in heartbeats), 30.0, "G's heartbeat")
+    def own() -> list[WorkerStatus]:
+        return [h for h in heartbeats if h.scenario == "G" and h.worker == 3]
+
+    # the first heartbeat goes out while the node is being built; the periodic one comes
+    # from its spinning executor: a SIGINT before that finds no node to announce its stop
+    ros.wait_for(lambda: len(own()) >= 2, 30.0, "two of G's heartbeats")
     process.popen.send_signal(signal.SIGINT)
     assert process.popen.wait(timeout=15.0) in (0, 130)
-    ros.wait_for(lambda: any(h.scenario == "G" and h.state == WorkerStatus.STATE_STOPPING
-                             for h in heartbeats), 5.0, "the stopping heartbeat")
+    ros.wait_for(lambda: any(h.state == WorkerStatus.STATE_STOPPING for h in own()), 5.0,
+                 "the stopping heartbeat")
 
 
 def test_goals_from_several_threads_never_crash_the_node(ros, sim) -> None:
