@@ -246,7 +246,7 @@ class OptimizerNode(Node):
         self.telemetry = declare_string(
             self, "telemetry", DEFAULT_TELEMETRY_POLICY,
             "evaluations with telemetry: none, nominal+best (replays of the nominal and the "
-            "selected optimum at the end), all", choices=TELEMETRY_POLICIES)
+            "selected optimum), all", choices=TELEMETRY_POLICIES)
         self.record = declare_bool(self, "record", False,
                                    "a recorder runs with this study: wait for it first")
         self.study = apply_overrides(load_study(study_path), population=population,
@@ -547,11 +547,14 @@ class OptimizerNode(Node):
     # -- publishing --------------------------------------------------------------------------
     def _on_result(self, result: WorkerResult) -> None:
         self._results.publish(result_to_msg(result.result, result.design_id, result.worker))
-        if self._free_core_check is not None:
-            self._free_core_check.trigger()
+        self._check_free_cores()
 
     def _on_replay(self, result: WorkerResult) -> None:
         self._replays.publish(result_to_msg(result.result, result.design_id, result.worker))
+        self._check_free_cores()
+
+    def _check_free_cores(self) -> None:
+        """Wake :meth:`_replay_nominal_on_free_cores` (a result freed a worker)."""
         if self._free_core_check is not None:
             self._free_core_check.trigger()
 
@@ -574,7 +577,7 @@ class OptimizerNode(Node):
         replays = self.replay_dispatcher.stats if self.replay_dispatcher is not None else \
             DispatchStats()
         workers = stats.max_workers
-        cores = cpu_cores()
+        cores = self._cores
         data.update({
             "wall_time_s": wall,
             "parallel_efficiency": parallel_efficiency(stats.evaluation_wall_time, wall,

@@ -117,7 +117,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                         default=DEFAULT_TELEMETRY_POLICY,
                         help="evaluations recorded with telemetry in DIR/run.mcap: none, "
                              "nominal+best (replays of the nominal and the selected optimum "
-                             "in every scenario at the end; default), all")
+                             "in every scenario; default), all")
     parser.add_argument("--telemetry-rate", type=float, default=10.0, metavar="HZ",
                         help="telemetry samples per simulated second (default 10)")
     parser.set_defaults(func=run)
