@@ -589,6 +589,7 @@ class OptimizerNode(Node):
             "retried": stats.retried,
             # telemetry replays of the nominal and the selected optimum (not counted)
             "replays_dispatched": replays.dispatched,
+            "replays_retried": replays.retried,
             # of the wall time, spent on replays after the last generation
             "replays_after_study_s": self._replays_after_study,
             "interrupted": optimization is None or not optimization.done,

@@ -104,7 +104,8 @@ def test_a_killed_or_hung_worker_is_replaced_and_the_study_completes(
     assert "sim_C_w0 exited with code -9; restarting it" in stderr
     assert not alive(victims[0])
     _assert_same_as_reference(summary, reference, watch)
-    assert summary["retried"] >= 1
+    # the worker's job went elsewhere: a counted job, or the nominal's replay it ran
+    assert summary["retried"] + summary["replays_retried"] >= 1
 
 
 def _interrupt_then_resume(kind: str, study: Path, reference: dict, out: Path,
