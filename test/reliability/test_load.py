@@ -4,6 +4,7 @@ study, then one sim node over 1000 simulations (benchmarks/bench_load.py does bo
 from __future__ import annotations
 
 import importlib.util
+import sys
 from pathlib import Path
 
 import pytest
@@ -17,6 +18,7 @@ OPTIMIZER_RSS_LIMIT_MB = 1024.0
 def _benchmark():
     spec = importlib.util.spec_from_file_location("bench_load", BENCHMARK)
     module = importlib.util.module_from_spec(spec)
+    sys.modules[spec.name] = module  # its dataclasses look their module up there
     spec.loader.exec_module(module)
     return module
 
