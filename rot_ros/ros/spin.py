@@ -9,13 +9,17 @@ the context goes away, so it can still publish a last message (e.g. "stopping").
 
 from __future__ import annotations
 
+import contextlib
 import signal
 import sys
+import threading
+import time
 from collections.abc import Callable, Sequence
 from typing import Protocol
 
 import rclpy
 from rclpy.callback_groups import CallbackGroup
+from rclpy.exceptions import InvalidHandle
 from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor
 from rclpy.node import Node
 from rclpy.signals import SignalHandlerOptions
@@ -54,23 +58,32 @@ def watch_parent(node: Node, parent_pid: int, on_lost: Callable[[], None],
                  callback_group: CallbackGroup | None = None) -> None:
     """Call ``on_lost`` once the process ``parent_pid`` is no longer this one's parent.
 
+    A plain thread polls, not an executor timer: each wake of rclpy's executor costs a
+    millisecond or two of CPU in every node process of the graph; the thread's poll costs
+    microseconds, and only the loss of the parent wakes the executor (a guard condition).
+
     Args:
-        node: Node owning the polling timer.
+        node: Node owning the guard condition.
         parent_pid: The parent's pid; <= 0 disables the watch.
         on_lost: Called once, from an executor thread.
-        callback_group: Group of the timer.
+        callback_group: Group of the guard condition.
     """
     if parent_pid <= 0:
         return
-    fired = []
+
+    def lost() -> None:
+        node.get_logger().warning(f"parent process {parent_pid} is gone; shutting down")
+        on_lost()
+
+    guard = node.create_guard_condition(lost, callback_group=callback_group)
 
     def poll() -> None:
-        if not fired and not parent_alive(parent_pid):
-            fired.append(True)
-            node.get_logger().warning(f"parent process {parent_pid} is gone; shutting down")
-            on_lost()
+        while parent_alive(parent_pid):
+            time.sleep(PARENT_POLL_PERIOD)
+        with contextlib.suppress(InvalidHandle):  # the node went first: nothing to stop
+            guard.trigger()
 
-    node.create_timer(PARENT_POLL_PERIOD, poll, callback_group=callback_group)
+    threading.Thread(target=poll, name="parent-watch", daemon=True).start()
 
 
 def _terminate_as_interrupt(signum: int, frame: object) -> None:
