@@ -268,8 +268,8 @@ class OptimizerNode(Node):
         dispatching = {"heartbeat_timeout": heartbeat_timeout, "max_attempts": max_attempts}
         self.dispatcher = Dispatcher(self, **dispatching, on_result=self._on_result)
         # made now, so that it knows the workers when the replays start
-        self.replay_dispatcher = Dispatcher(self, **dispatching,
-                                            on_result=self._on_replay) \
+        self.replay_dispatcher = Dispatcher(self, **dispatching, on_result=self._on_replay,
+                                            share_with=self.dispatcher) \
             if self.telemetry == "nominal+best" else None
         self._free_core_check = self.create_guard_condition(
             self._replay_nominal_on_free_cores, callback_group=MutuallyExclusiveCallbackGroup()

@@ -53,8 +53,10 @@ from rot_ros.sim.result import EvaluationResult, Status
 
 JobKey = tuple[str, str]
 """``(design_id, scenario_id)``."""
-TICK_PERIOD = 0.1
-"""Seconds between two checks of workers and timeouts (events wake the dispatch at once)."""
+TICK_PERIOD = 0.5
+"""Seconds between two checks of workers and timeouts (events wake the dispatch at once).
+What it checks is measured in seconds; a wake of the executor costs a millisecond or two of
+the optimizer's CPU, which 10 Hz per dispatcher made 4 % of a core."""
 REJECT_BACKOFF = 0.5
 """Seconds a worker that rejected a goal is left alone."""
 FORGOTTEN_UNCOUNTED = 2
@@ -176,10 +178,15 @@ class Dispatcher:
         max_attempts: Failed attempts after which a job ends without a simulated result.
         on_result: Called with each counted result (from an executor thread, or from the
             caller's for :meth:`record`).
+        share_with: Another dispatcher of the node whose heartbeat subscription, action
+            clients and callback group this one uses (its jobs and counts stay its own).
+            Every action client subscribes to its worker's goal status: a second client
+            per worker doubled the status messages the node takes, three per goal.
     """
 
     def __init__(self, node: Node, *, heartbeat_timeout: float = 5.0, max_attempts: int = 3,
-                 on_result: Callable[[WorkerResult], None] | None = None) -> None:
+                 on_result: Callable[[WorkerResult], None] | None = None,
+                 share_with: Dispatcher | None = None) -> None:
         self.node = node
         self.heartbeat_timeout = heartbeat_timeout
         self.max_attempts = max_attempts
@@ -194,9 +201,15 @@ class Dispatcher:
         self._running: set[_Attempt] = set()
         self._events: deque[tuple[str, _Attempt, Future]] = deque()
         self._closed = False
-        self._group = MutuallyExclusiveCallbackGroup()
-        qos.create_subscription(node, WorkerStatus, names.WORKERS_TOPIC, self._on_status,
-                                qos.latched(1000), callback_group=self._group)
+        self._leader = share_with
+        self._followers: list[Dispatcher] = []
+        if share_with is None:
+            self._group = MutuallyExclusiveCallbackGroup()
+            qos.create_subscription(node, WorkerStatus, names.WORKERS_TOPIC, self._on_status,
+                                    qos.latched(1000), callback_group=self._group)
+        else:  # the shared action clients are called from their own group only
+            self._group = share_with._group
+            share_with._followers.append(self)
         self._timer = node.create_timer(TICK_PERIOD, self._tick, callback_group=self._group)
         self._wake = node.create_guard_condition(self._tick, callback_group=self._group)
 
@@ -293,6 +306,18 @@ class Dispatcher:
                 and worker.state != WorkerStatus.STATE_STOPPING)
 
     def _on_status(self, msg: WorkerStatus) -> None:
+        self._note_status(msg)
+        for follower in self._followers:
+            follower._on_status(msg)
+
+    def _client(self, action_name: str) -> ActionClient:
+        """The action client of a worker (the leader's, when this dispatcher follows one:
+        the leader notes every heartbeat before its followers)."""
+        if self._leader is not None:
+            return self._leader.workers[action_name].client
+        return ActionClient(self.node, Evaluate, action_name, callback_group=self._group)
+
+    def _note_status(self, msg: WorkerStatus) -> None:
         now = time.monotonic()
         with self._condition:
             worker = self.workers.get(msg.action_name)
@@ -301,8 +326,7 @@ class Dispatcher:
                     return
                 worker = Worker(action_name=msg.action_name, node_name=msg.node_name,
                                 scenario=msg.scenario,
-                                client=ActionClient(self.node, Evaluate, msg.action_name,
-                                                    callback_group=self._group),
+                                client=self._client(msg.action_name),
                                 free_since=now)
                 self.workers[msg.action_name] = worker
                 self.node.get_logger().info(
