@@ -7,7 +7,11 @@ and subscribes to each one as soon as it has a publisher, with a QoS the publish
 compatible with: transient-local when they all are (so it receives their history, e.g. the
 designs of a run it joined late), reliable when they all are. Messages are taken
 serialized (no deserialisation) and written as they are, with receive and publish times,
-by :class:`rot_ros.record.writer.RunWriter`.
+by :class:`rot_ros.record.writer.RunWriter`. The telemetry of the sim nodes (below
+``/rot/sim``, a dozen topics per worker) is taken by a second node in an executor thread
+of its own: each wake of rclpy's executor goes through every subscription it holds, and the
+graph-wide topics (a heartbeat per worker and second among them) then wake an executor of
+a handful.
 
 Parameters: ``out`` (file, or a folder to get ``run.mcap``), ``study`` and ``telemetry``
 (for the ``rot_ros`` metadata record), ``discovery_period_s``, ``flush_period_s``,
@@ -18,9 +22,11 @@ queued, then writes the summary and indexes. An existing file is kept as
 
 from __future__ import annotations
 
+import contextlib
 import importlib
 import signal
 import sys
+import threading
 import time
 import traceback
 from collections.abc import Callable, Sequence
@@ -43,15 +49,22 @@ from rot_ros.record.metadata import (
 )
 from rot_ros.record.qos import OfferedQos, qos_yaml
 from rot_ros.record.schema import DefinitionError
-from rot_ros.record.topics import RECORDER_NAME, recorded
+from rot_ros.record.topics import RECORDER_NAME, recorded, sim_namespace_of
 from rot_ros.record.writer import RunWriter
 from rot_ros.ros import names, qos
 from rot_ros.ros.parameters import declare_float, declare_int, declare_string
 from rot_ros.ros.spin import watch_parent
 
 DEFAULT_FILE = "run.mcap"
+TELEMETRY_NODE_NAME = f"{RECORDER_NAME}_telemetry"
+"""Name of the recorder's second node, which takes the sim nodes' telemetry."""
 TELEMETRY_DEPTH = 1000
 """Samples a volatile topic's subscription queues before it drops the oldest."""
+QUIET_DISCOVERY_S = 5.0
+"""Once no new topic appeared for this long [s], the graph is looked at only every
+:data:`QUIET_DISCOVERY_PERIOD` seconds (each look wakes the executor and lists every topic of
+the graph); a new topic brings back the ``discovery_period_s``."""
+QUIET_DISCOVERY_PERIOD = 1.0
 DRAIN_IDLE = 3.2
 """At shutdown, stop taking messages once none came for this long [s] (longer than Fast
 DDS's 3 s heartbeat period, within which a sample lost in a burst is sent again)..."""
@@ -110,7 +123,8 @@ class RecorderNode(Node):
                                 "telemetry policy of the run (metadata record)",
                                 choices=TELEMETRY_POLICIES)
         discovery = declare_float(self, "discovery_period_s", 0.25,
-                                  "seconds between two looks for new topics", positive=True)
+                                  "seconds between two looks for new topics (at most one a "
+                                  "second once none appeared for 5 s)", positive=True)
         flush = declare_float(self, "flush_period_s", 1.0,
                               "seconds between two flushes to disk (what a SIGKILL loses)",
                               positive=True)
@@ -129,17 +143,33 @@ class RecorderNode(Node):
         self.writer = RunWriter(self.path)
         self.writer.add_metadata(RECORD_NAME, metadata)
         self.finished = Future()
-        self.received = 0
+        self.telemetry_node = Node(TELEMETRY_NODE_NAME, namespace=names.ROOT,
+                                   context=self.context, start_parameter_services=False)
         self._ignored: set[str] = set()
         self._recorded: dict[str, object] = {}
         self._group = MutuallyExclusiveCallbackGroup()
-        self.create_timer(discovery, self.discover, callback_group=self._group)
+        self._discovery_period_ns = round(discovery * 1e9)
+        self._last_new_topic = time.monotonic()
+        self._discovery = self.create_timer(discovery, self.discover,
+                                            callback_group=self._group)
         self.create_timer(flush, self.writer.flush, callback_group=self._group)
         watch_parent(self, parent_pid, self._finish, callback_group=self._group)
         self.get_logger().info(f"recording /rot topics into {self.path}")
 
     def discover(self) -> None:
         """Subscribe to the recorded topics that appeared since the last look."""
+        subscribed = len(self._recorded)
+        self._subscribe_new_topics()
+        now = time.monotonic()
+        if len(self._recorded) != subscribed:
+            self._last_new_topic = now
+        quiet = now - self._last_new_topic > QUIET_DISCOVERY_S
+        period = (max(self._discovery_period_ns, round(QUIET_DISCOVERY_PERIOD * 1e9)) if quiet
+                  else self._discovery_period_ns)
+        if self._discovery.timer_period_ns != period:
+            self._discovery.timer_period_ns = period
+
+    def _subscribe_new_topics(self) -> None:
         for topic, types in self.get_topic_names_and_types():
             if topic in self._recorded or topic in self._ignored or not recorded(topic):
                 continue
@@ -155,9 +185,11 @@ class RecorderNode(Node):
                 self._ignored.add(topic)
                 self.get_logger().warning(f"not recording {topic} ({types[0]}): {error}")
                 continue
+            telemetry = sim_namespace_of(topic) is not None
             subscription = qos.create_subscription(
-                self, message_type, topic, self._writer_of(channel, topic),
-                subscription_qos(profiles), raw=True, callback_group=self._group)
+                self.telemetry_node if telemetry else self, message_type, topic,
+                self._writer_of(channel, topic), subscription_qos(profiles), raw=True,
+                callback_group=None if telemetry else self._group)
             self._recorded[topic] = subscription
 
     def _writer_of(self, channel: int, topic: str) -> Callable[[bytes, dict], None]:
@@ -172,11 +204,12 @@ class RecorderNode(Node):
         def write_one(data: bytes, info: dict) -> None:
             received = info.get("received_timestamp") or time.time_ns()
             writer.write(channel, data, received, info.get("source_timestamp") or received)
-            self.received += 1
 
         def write(data: bytes, info: dict) -> None:
             write_one(data, info)
-            subscription = self._recorded[topic]
+            subscription = self._recorded.get(topic)
+            if subscription is None:  # its first message came before discover() filed it
+                return
             with subscription.handle:
                 while (taken := subscription.handle.take_message(subscription.msg_type,
                                                                  True)) is not None:
@@ -185,13 +218,14 @@ class RecorderNode(Node):
         return write
 
     def drain(self, executor: SingleThreadedExecutor) -> None:
-        """Take the messages still queued (they were sent before the end)."""
+        """Take the messages still queued (they were sent before the end); the telemetry
+        node's executor goes on in its own thread meanwhile."""
         deadline = time.monotonic() + DRAIN_LIMIT
         quiet_since = time.monotonic()
         while time.monotonic() < deadline and time.monotonic() - quiet_since < DRAIN_IDLE:
-            before = self.received
+            before = self.writer.messages
             executor.spin_once(timeout_sec=0.05)
-            if self.received != before:
+            if self.writer.messages != before:
                 quiet_since = time.monotonic()
 
     def _finish(self) -> None:
@@ -202,6 +236,11 @@ class RecorderNode(Node):
         """Write the summary and indexes."""
         self.writer.close()
         self.get_logger().info(f"{self.writer.messages} messages in {self.path}")
+
+    def destroy_node(self) -> None:
+        """Destroy both nodes."""
+        self.telemetry_node.destroy_node()
+        super().destroy_node()
 
 
 def message_class(type_name: str) -> type:
@@ -223,6 +262,11 @@ def _type_hash(publisher: object) -> str:
     return value if isinstance(value, str) else str(value or "")
 
 
+def _spin(executor: SingleThreadedExecutor) -> None:
+    with contextlib.suppress(ExternalShutdownException):
+        executor.spin()
+
+
 def _interrupt(signum: int, frame: object) -> None:
     raise KeyboardInterrupt
 
@@ -237,13 +281,18 @@ def main(argv: Sequence[str] | None = None) -> int:
                signal_handler_options=SignalHandlerOptions.NO)
     signal.signal(signal.SIGINT, _interrupt)
     signal.signal(signal.SIGTERM, _interrupt)
-    # one thread: every callback writes into the same file anyway
+    # one thread per node: every callback writes into the same file anyway
     executor = SingleThreadedExecutor()
+    telemetry_executor = SingleThreadedExecutor()
+    telemetry_thread = threading.Thread(target=_spin, args=(telemetry_executor,),
+                                        name="telemetry", daemon=True)
     node = None
     code = 0
     try:
         node = RecorderNode()
         executor.add_node(node)
+        telemetry_executor.add_node(node.telemetry_node)
+        telemetry_thread.start()
         executor.spin_until_future_complete(node.finished)
     except RotError as error:
         print(f"recorder_node: error: {error}", file=sys.stderr)
@@ -262,6 +311,9 @@ def main(argv: Sequence[str] | None = None) -> int:
             except Exception as error:  # still write the summary of what was received
                 print(f"recorder_node: error while draining: {error}", file=sys.stderr)
                 code = 1
+            telemetry_executor.shutdown(timeout_sec=2.0)
+            if telemetry_thread.is_alive():
+                telemetry_thread.join(timeout=2.0)
             try:
                 node.close()
             except Exception as error:  # the exit code must tell the file is damaged
