@@ -66,8 +66,11 @@ QUIET_DISCOVERY_S = 5.0
 the graph); a new topic brings back the ``discovery_period_s``."""
 QUIET_DISCOVERY_PERIOD = 1.0
 DRAIN_IDLE = 3.2
-"""At shutdown, stop taking messages once none came for this long [s] (longer than Fast
-DDS's 3 s heartbeat period, within which a sample lost in a burst is sent again)..."""
+"""At shutdown, stop taking messages once none but heartbeats came for this long [s] (longer
+than Fast DDS's 3 s heartbeat period, within which a sample lost in a burst is sent again;
+the sim nodes' own heartbeats, which go on until they stop, kept the drain to its limit)..."""
+DRAIN_MIN = 0.2
+"""...but not before this long [s] (what is queued is taken first)..."""
 DRAIN_LIMIT = 6.0
 """...or after this long [s] in any case."""
 
@@ -147,6 +150,7 @@ class RecorderNode(Node):
                                    context=self.context, start_parameter_services=False)
         self._ignored: set[str] = set()
         self._recorded: dict[str, object] = {}
+        self._last_message = 0.0  # monotonic time of the last message but a heartbeat
         self._group = MutuallyExclusiveCallbackGroup()
         self._discovery_period_ns = round(discovery * 1e9)
         self._last_new_topic = time.monotonic()
@@ -200,10 +204,13 @@ class RecorderNode(Node):
         burst of a thousand messages on a dozen topics took a wake per dozen messages.
         """
         writer = self.writer
+        periodic = topic == names.WORKERS_TOPIC
 
         def write_one(data: bytes, info: dict) -> None:
             received = info.get("received_timestamp") or time.time_ns()
             writer.write(channel, data, received, info.get("source_timestamp") or received)
+            if not periodic:
+                self._last_message = time.monotonic()
 
         def write(data: bytes, info: dict) -> None:
             write_one(data, info)
@@ -219,14 +226,15 @@ class RecorderNode(Node):
 
     def drain(self, executor: SingleThreadedExecutor) -> None:
         """Take the messages still queued (they were sent before the end); the telemetry
-        node's executor goes on in its own thread meanwhile."""
-        deadline = time.monotonic() + DRAIN_LIMIT
-        quiet_since = time.monotonic()
-        while time.monotonic() < deadline and time.monotonic() - quiet_since < DRAIN_IDLE:
-            before = self.writer.messages
+        node's executor goes on in its own thread meanwhile. Heartbeats, which the sim
+        nodes send until they stop, do not count as activity."""
+        started = time.monotonic()
+        while (now := time.monotonic()) < started + DRAIN_LIMIT:
             executor.spin_once(timeout_sec=0.05)
-            if self.writer.messages != before:
-                quiet_since = time.monotonic()
+            # quiet since the last message, not since the stop: the optimizer, stopped
+            # first, waited for its messages to be acknowledged before it exited
+            if now - started >= DRAIN_MIN and now - self._last_message >= DRAIN_IDLE:
+                break
 
     def _finish(self) -> None:
         if not self.finished.done():
