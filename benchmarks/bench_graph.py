@@ -14,6 +14,10 @@ Run ``python benchmarks/bench_graph.py`` for a short report, ``--json`` for one 
   study's figure weighs each scenario's overhead by its in-process time (a study runs each
   once per design). Once more for one scenario with a subscriber on every telemetry topic
   (then the messages are built and sent).
+- *idle*: the CPU each process of a waiting graph takes per second (two sim nodes in each of
+  six scenarios, the recorder, and an optimizer waiting for the seventh's worker): what
+  heartbeats, timers and DDS cost whatever the evaluations (each wake of an rclpy executor
+  costs a millisecond or two here).
 - *parallel*: ``rot optimize`` on a one-scenario study with two workers and the reference
   study's population (40), without telemetry and with the default policy; its
   ``parallel_efficiency`` is the sum of evaluation wall times over wall time x
@@ -285,6 +289,42 @@ def _measure_overhead(scenarios: str, repeats: int, telemetry_scenario: str,
             "target_fraction": OVERHEAD_TARGET}
 
 
+def _cpu_seconds(pid: int) -> float:
+    """User and system CPU time of a process so far [s]."""
+    fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+
+
+def measure_idle(domain_id: int, settle_s: float = 15.0, window_s: float = 10.0
+                 ) -> dict[str, object]:
+    """CPU per second of each process of a graph that waits (no evaluation runs)."""
+    scenarios, workers = STUDY_SCENARIOS[:-1], 2
+    with tempfile.TemporaryDirectory() as folder:
+        study = Path(folder) / "idle.yaml"
+        study.write_text(yaml.safe_dump({
+            "name": "idle", "rover": "exomars", "scenarios": list(STUDY_SCENARIOS),
+            "parameters": {"wheel_radius": {"low": 0.11, "high": 0.14}}}), encoding="utf-8")
+        with ProcessGroup(graph_environment(domain_id), Path(folder) / "logs") as group:
+            processes = {f"sim_{s}{w}": group.start(f"sim_{s}{w}", node_command(
+                "rot_ros.sim_node", {"scenario": s, "worker": w}))
+                for s in scenarios for w in range(workers)}
+            processes["recorder"] = group.start("recorder", node_command(
+                "rot_ros.recorder_node", {"out": str(Path(folder) / "idle.mcap")}))
+            processes["optimizer"] = group.start("optimizer", node_command(
+                "rot_ros.optimizer_node", {"study": str(study), "out": folder,
+                                           "record": True}))
+            time.sleep(settle_s)  # started, discovered, waiting
+            before = {name: _cpu_seconds(p.popen.pid) for name, p in processes.items()}
+            time.sleep(window_s)
+            ms_per_s = {name: (_cpu_seconds(p.popen.pid) - before[name]) / window_s * 1e3
+                        for name, p in processes.items()}
+    sims = [v for k, v in ms_per_s.items() if k.startswith("sim_")]
+    return {"sim_nodes": len(sims), "sim_node_ms_per_s": statistics.median(sims),
+            "recorder_ms_per_s": ms_per_s["recorder"],
+            "optimizer_ms_per_s": ms_per_s["optimizer"],
+            "graph_ms_per_s": sum(ms_per_s.values())}
+
+
 def _rot_optimize(args: list[str], domain_id: int, out: Path) -> dict:
     env = graph_environment(domain_id)
     command = [sys.executable, "-m", "rot_ros.cli", "optimize", *args, "--out", str(out),
@@ -358,6 +398,7 @@ def main(argv: list[str] | None = None) -> int:
     report: dict[str, object] = {
         "overhead": measure_overhead(args.scenarios, args.repeats, args.telemetry_scenario,
                                      domain),
+        "idle": measure_idle(domain),
         "parallel": measure_parallel(domain, args.population, args.generations),
     }
     if args.reference:
@@ -378,6 +419,10 @@ def main(argv: list[str] | None = None) -> int:
           f"the optimizer sends jobs {study['pipelined']['overhead_fraction']:+.1%}; target "
           f"<= {OVERHEAD_TARGET:.0%}; {telemetry['scenario']} with telemetry subscribers "
           f"{telemetry['overhead_fraction']:+.1%}")
+    idle = report["idle"]
+    print(f"waiting graph of {idle['sim_nodes']} sim nodes: {idle['graph_ms_per_s']:.0f} ms of "
+          f"CPU per second (sim node {idle['sim_node_ms_per_s']:.1f}, recorder "
+          f"{idle['recorder_ms_per_s']:.1f}, optimizer {idle['optimizer_ms_per_s']:.1f})")
     print(f"parallel efficiency, {parallel['workers']} workers on {parallel['cpu_cores']} "
           f"cores: {parallel['parallel_efficiency']:.2f} ({parallel['evaluations']} "
           f"evaluations in {parallel['wall_time_s']:.1f} s); target >= {EFFICIENCY_TARGET}")
