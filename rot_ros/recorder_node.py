@@ -40,6 +40,7 @@ from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPo
 from rclpy.signals import SignalHandlerOptions
 from rclpy.task import Future
 
+from rot_interfaces.msg import TelemetryBatch
 from rot_ros.errors import ConfigError, RotError
 from rot_ros.record.metadata import (
     DEFAULT_TELEMETRY_POLICY,
@@ -49,15 +50,21 @@ from rot_ros.record.metadata import (
 )
 from rot_ros.record.qos import OfferedQos, qos_yaml
 from rot_ros.record.schema import DefinitionError
-from rot_ros.record.topics import RECORDER_NAME, recorded, sim_namespace_of
+from rot_ros.record.topics import (
+    BATCH_TYPE,
+    RECORDER_NAME,
+    RECORDER_TELEMETRY_NAME,
+    recorded,
+    sim_namespace_of,
+)
 from rot_ros.record.writer import RunWriter
 from rot_ros.ros import names, qos
 from rot_ros.ros.parameters import declare_float, declare_int, declare_string
 from rot_ros.ros.spin import watch_parent
 
 DEFAULT_FILE = "run.mcap"
-TELEMETRY_NODE_NAME = f"{RECORDER_NAME}_telemetry"
-"""Name of the recorder's second node, which takes the sim nodes' telemetry."""
+BATCH_DEPTH = 10
+"""Telemetry batches (a replay each) queued for the recorder."""
 TELEMETRY_DEPTH = 1000
 """Samples a volatile topic's subscription queues before it drops the oldest."""
 QUIET_DISCOVERY_S = 5.0
@@ -146,7 +153,7 @@ class RecorderNode(Node):
         self.writer = RunWriter(self.path)
         self.writer.add_metadata(RECORD_NAME, metadata)
         self.finished = Future()
-        self.telemetry_node = Node(TELEMETRY_NODE_NAME, namespace=names.ROOT,
+        self.telemetry_node = Node(RECORDER_TELEMETRY_NAME, namespace=names.ROOT,
                                    context=self.context, start_parameter_services=False)
         self._ignored: set[str] = set()
         self._recorded: dict[str, object] = {}
@@ -179,6 +186,11 @@ class RecorderNode(Node):
                 continue
             publishers = self.get_publishers_info_by_topic(topic)
             if not publishers or len(types) != 1:
+                continue
+            if types[0] == BATCH_TYPE:
+                self._recorded[topic] = self.telemetry_node.create_subscription(
+                    TelemetryBatch, topic, self._write_batch,
+                    qos.telemetry(BATCH_DEPTH))
                 continue
             profiles = [offered(p.qos_profile) for p in publishers]
             try:
@@ -223,6 +235,28 @@ class RecorderNode(Node):
                     write_one(*taken)
 
         return write
+
+    def _write_batch(self, batch: TelemetryBatch) -> None:
+        """Write each entry of a replay's telemetry batch to its own topic's channel, in
+        order, logged at the batch's arrival."""
+        received = time.time_ns()
+        channels = [self.writer.channel(topic) for topic in batch.topics]
+        if None in channels:  # a topic discovered since the last look
+            self._subscribe_new_topics()
+            channels = [self.writer.channel(topic) for topic in batch.topics]
+        missing = [t for t, c in zip(batch.topics, channels, strict=True) if c is None]
+        if missing:
+            self.get_logger().warning(f"telemetry batch: not recording {', '.join(missing)} "
+                                      "(topics not on the graph)")
+        data = batch.data.tobytes()
+        start = 0
+        for k, (topic, stamp, end) in enumerate(zip(batch.topic_of, batch.stamps, batch.ends,
+                                                   strict=True)):
+            channel = channels[topic]
+            if channel is not None:
+                self.writer.write(channel, data[start:end], received + k, stamp)
+            start = end
+        self._last_message = time.monotonic()
 
     def drain(self, executor: SingleThreadedExecutor) -> None:
         """Take the messages still queued (they were sent before the end); the telemetry

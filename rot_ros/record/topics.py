@@ -25,6 +25,12 @@ ROBOT_DESCRIPTION_TOPIC = f"{ROOT}/robot_description"
 """One URDF per design, in the order of ``/rot/designs``."""
 RECORDER_NAME = "recorder"
 """Node name of the recorder (in the ``/rot`` namespace)."""
+RECORDER_TELEMETRY_NAME = f"{RECORDER_NAME}_telemetry"
+"""Name of the recorder's second node, which takes the sim nodes' telemetry."""
+BATCH_TOPIC = "telemetry_batch"
+"""Topic (below a sim namespace) of a replay's sampled telemetry in one message, for the
+recorder, which writes its entries to their own topics' channels."""
+BATCH_TYPE = "rot_interfaces/msg/TelemetryBatch"
 REPLAY_ROOT = "/rover"
 _TOP_LEVEL = {"tf": "/tf", "tf_static": "/tf_static", "robot_description": "/robot_description"}
 _SIM_TOPIC = re.compile(rf"^({re.escape(SIM_ROOT)}/[A-Za-z0-9_]+/w[0-9]+)/(.+)$")

@@ -25,8 +25,9 @@ topics of a new rover included.
 
 The server keeps its recent runs in memory (:class:`~rot_ros.sim.retained.RetainedRuns`):
 a telemetry goal for a design it has simulated already publishes the kept samples and
-returns the kept result instead of simulating again (the replay of the selected optimum
-at the end of a study).
+returns the kept result instead of simulating again (the replays of the nominal and the
+selected optimum), in one batch message when the recorder is the only subscriber
+(:meth:`~rot_ros.ros.telemetry.RoverTelemetry.start_batch`).
 """
 
 from __future__ import annotations
@@ -254,7 +255,8 @@ class EvaluationServer:
                                     message=str(error))
         key = run_key(design.concept, design.parameters)
         kept = self.retained.get(key) if request.telemetry else None
-        observer = self._observer(goal_handle, self._telemetry_for(request, design))
+        telemetry_of = self._telemetry_for(request, design)
+        observer = self._observer(goal_handle, telemetry_of)
         self._progress = time.monotonic()  # waiting for a recorder is not a hang
 
         def should_stop() -> bool:  # polled at every sample
@@ -262,9 +264,16 @@ class EvaluationServer:
             return goal_handle.is_cancel_requested or self._stopping.is_set()
 
         if kept is not None:
+            telemetry = telemetry_of[0] if telemetry_of is not None else None
+            batched = telemetry is not None and telemetry.start_batch()
             self.node.get_logger().info(
-                f"{request.design.id}: publishing the kept run (not simulated again)")
-            return self._replay(kept, observer, should_stop)
+                f"{request.design.id}: publishing the kept run (not simulated again)"
+                + (" to the recorder in one batch" if batched else ""))
+            try:
+                return self._replay(kept, observer, should_stop)
+            finally:
+                if telemetry is not None:
+                    telemetry.send_batch()
         samples: list[Sample] = []
         if self.retained.enabled:
             forward = observer

@@ -30,25 +30,33 @@ messages of a run are spaced by simulated time whatever the speed of the simulat
 A recorder (:mod:`rot_ros.recorder_node`) subscribes to a topic a moment after its
 publisher appears; :meth:`RoverTelemetry.wait_for_recorder` holds a run until it has, so
 that the recording misses none of the run's first messages.
+
+A run published again from memory (a replay) when the recorder is the only subscriber goes
+out as one ``telemetry_batch`` message (rot_interfaces/TelemetryBatch) of the sampled
+messages, serialized, instead of a dozen messages per sample: serializing one costs some
+10 us, publishing one about 100 us on this VM, and the recorder takes one message instead
+of a thousand. It writes each entry to its own topic, so the recording is the same.
 """
 
 from __future__ import annotations
 
 import math
 import time
+from array import array
 
 import numpy as np
 from geometry_msgs.msg import Point, TransformStamped, WrenchStamped
 from nav_msgs.msg import Odometry
 from rclpy.node import Node
 from rclpy.publisher import Publisher
+from rclpy.serialization import serialize_message
 from sensor_msgs.msg import Imu, JointState
 from std_msgs.msg import String
 from tf2_msgs.msg import TFMessage
 from visualization_msgs.msg import Marker, MarkerArray
 
-from rot_interfaces.msg import Design
-from rot_ros.record.topics import RECORDER_NAME
+from rot_interfaces.msg import Design, TelemetryBatch
+from rot_ros.record.topics import BATCH_TOPIC, RECORDER_NAME, RECORDER_TELEMETRY_NAME
 from rot_ros.ros import names, qos
 from rot_ros.ros.convert import time_msg
 from rot_ros.ros.frames import FrameTree, Transform, quaternion_conjugate, rotate_vector
@@ -161,6 +169,61 @@ class _SampleMessages:
         return self.tf
 
 
+def _aligned(offset: int, size: int) -> int:
+    return (offset + size - 1) // size * size
+
+
+def _joint_state_cdr_size(message: JointState) -> int:
+    """Bytes of a JointState's CDR encoding (after the 4-byte encapsulation header).
+
+    rmw's ``serialize`` reports 8 more bytes than it writes after JointState's empty
+    velocity and effort arrays; decoders that check the length (rosbags, Foxglove) refuse
+    the message with that tail.
+    """
+    offset = 8 + 4 + len(message.header.frame_id.encode()) + 1  # stamp, frame id
+    offset = _aligned(offset, 4) + 4
+    for name in message.name:
+        offset = _aligned(offset, 4) + 4 + len(name.encode()) + 1
+    for values in (message.position, message.velocity, message.effort):
+        offset = _aligned(offset, 4) + 4
+        if len(values):
+            offset = _aligned(offset, 8) + 8 * len(values)
+    return offset
+
+
+def _wire_bytes(message: object) -> bytes:
+    """A message's CDR bytes as DDS sends them: padded to a multiple of 4."""
+    data = serialize_message(message)
+    if isinstance(message, JointState):
+        data = data[:4 + _joint_state_cdr_size(message)]
+    return data + bytes(-len(data) % 4)
+
+
+class _Batch:
+    """The sampled messages of one run, serialized, for one TelemetryBatch."""
+
+    def __init__(self) -> None:
+        self.topics: dict[str, int] = {}
+        self.topic_of = array("H")
+        self.stamps = array("q")
+        self.ends = array("I")
+        self.chunks: list[bytes] = []
+        self.size = 0
+
+    def add(self, topic: str, message: object) -> None:
+        data = _wire_bytes(message)
+        self.size += len(data)
+        self.topic_of.append(self.topics.setdefault(topic, len(self.topics)))
+        self.stamps.append(time.time_ns())
+        self.ends.append(self.size)
+        self.chunks.append(data)
+
+    def message(self) -> TelemetryBatch:
+        return TelemetryBatch(topics=list(self.topics), topic_of=self.topic_of,
+                              stamps=self.stamps, ends=self.ends,
+                              data=array("B", b"".join(self.chunks)))
+
+
 class RoverTelemetry:
     """Publishes the samples of runs under one namespace.
 
@@ -201,6 +264,9 @@ class RoverTelemetry:
             wheel: qos.create_publisher(node, WrenchStamped, topic(f"wheel_forces/{wheel}"),
                                          qos.telemetry(TELEMETRY_DEPTH))
             for wheel in WHEEL_ORDER}
+        self._batch_publisher = qos.create_publisher(node, TelemetryBatch, topic(BATCH_TOPIC),
+                                                     qos.telemetry(RUNS_LATCHED))
+        self._batch: _Batch | None = None  # collecting a batch instead of publishing
         self._frames: FrameTree | None = None
         self._messages: _SampleMessages | None = None
         self._wheels: list[str] = []
@@ -220,10 +286,44 @@ class RoverTelemetry:
     def _topic(self, name: str) -> str:
         return f"{self.namespace}/{name}"
 
-    def _publishers(self) -> list[Publisher]:
-        return [self._design, self._description, self._tf_static, self._terrain, self._odom,
-                self._joints, self._imu, self._tf, self._forces, self._ruts,
+    def _sampled(self) -> list[Publisher]:
+        return [self._odom, self._joints, self._imu, self._tf, self._forces, self._ruts,
                 *self._wheel_publishers.values()]
+
+    def _publishers(self) -> list[Publisher]:
+        return [self._design, self._description, self._tf_static, self._terrain,
+                self._batch_publisher, *self._sampled()]
+
+    def start_batch(self) -> bool:
+        """Collect the sampled messages of the coming run into one batch (see the module
+        docstring), if the recorder is the only subscriber of every sampled topic.
+
+        Returns:
+            Whether they are collected (:meth:`send_batch` publishes them).
+        """
+        self._batch = None
+        if self._batch_publisher.get_subscription_count() == 0 or any(
+                p.get_subscription_count() != 1 for p in self._sampled()):
+            return False
+        listeners = self.node.get_subscriptions_info_by_topic(self._odom.topic_name)
+        if not all(info.node_name == RECORDER_TELEMETRY_NAME
+                   and info.node_namespace == names.ROOT for info in listeners):
+            return False
+        self._batch = _Batch()
+        return True
+
+    def send_batch(self) -> None:
+        """Publish the batch collected since :meth:`start_batch` (if any), and stop
+        collecting."""
+        batch, self._batch = self._batch, None
+        if batch is not None and batch.chunks:
+            self._batch_publisher.publish(batch.message())
+
+    def _send(self, publisher: Publisher, message: object) -> None:
+        if self._batch is not None:
+            self._batch.add(publisher.topic_name, message)
+        else:
+            publisher.publish(message)
 
     def watched(self) -> bool:
         """Whether anyone listens to any telemetry topic (else a run can skip telemetry)."""
@@ -348,7 +448,7 @@ class RoverTelemetry:
                         rotate_vector(to_body, sample.base_linear_velocity))
             _set_vector(odom.twist.twist.angular,
                         rotate_vector(to_body, sample.base_angular_velocity))
-            self._odom.publish(odom)
+            self._send(self._odom, odom)
 
         if _listened(self._imu):
             imu = messages.imu
@@ -359,13 +459,13 @@ class RoverTelemetry:
             # an accelerometer measures acceleration minus gravity (at rest: 1 g upwards)
             _set_vector(imu.linear_acceleration,
                         rotate_vector(to_body, self._acceleration - sample.gravity))
-            self._imu.publish(imu)
+            self._send(self._imu, imu)
 
         if _listened(self._joints):
             joints = messages.joints
             joints.header.stamp = stamp
             joints.position = frames.moving_positions(sample.joint_positions).tolist()
-            self._joints.publish(joints)
+            self._send(self._joints, joints)
 
         for name, wrench, force in zip(self._wheels, messages.wrenches, sample.wheel_forces,
                                        strict=True):
@@ -373,16 +473,16 @@ class RoverTelemetry:
             if _listened(publisher):
                 wrench.header.stamp = stamp
                 _set_vector(wrench.wrench.force, force)
-                publisher.publish(wrench)
+                self._send(publisher, wrench)
 
         if _listened(self._forces):
             _aim_arrows(messages.arrows, sample.contact_points, sample.wheel_forces, stamp)
-            self._forces.publish(messages.arrows)
+            self._send(self._forces, messages.arrows)
 
         if _listened(self._tf):
             base = Transform(WORLD_FRAME, frames.root, position, orientation)
             transforms = [base, *frames.joint_transforms(sample.joint_positions, moving=True)]
-            self._tf.publish(messages.fill_tf(transforms, stamp))
+            self._send(self._tf, messages.fill_tf(transforms, stamp))
 
         if sample.time - self._last_ruts < max(self.period, RUTS_PERIOD) - 1e-9:
             return
@@ -390,9 +490,9 @@ class RoverTelemetry:
         if not _listened(self._ruts):
             return
         if grid is not None and relief is not None:
-            self._ruts.publish(MarkerArray(markers=[
+            self._send(self._ruts, MarkerArray(markers=[
                 rut_grid_marker(grid, relief, WORLD_FRAME, stamp)]))
         elif any(self._tracks):
             tracks = [np.array(track) if track else np.zeros((0, 3)) for track in self._tracks]
-            self._ruts.publish(MarkerArray(markers=rut_track_markers(
+            self._send(self._ruts, MarkerArray(markers=rut_track_markers(
                 tracks, self._widths, WORLD_FRAME, stamp)))

@@ -3,22 +3,28 @@
 from __future__ import annotations
 
 import threading
+from collections import defaultdict
 
 import numpy as np
 import pytest
 from geometry_msgs.msg import WrenchStamped
 from nav_msgs.msg import Odometry
+from rclpy.node import Node
+from rclpy.serialization import deserialize_message
 from sensor_msgs.msg import Imu, JointState
 from std_msgs.msg import String
 from tf2_msgs.msg import TFMessage
 from visualization_msgs.msg import Marker, MarkerArray
 
+from rot_interfaces.msg import TelemetryBatch
+from rot_ros.record.topics import BATCH_TOPIC, RECORDER_TELEMETRY_NAME
 from rot_ros.ros import qos
 from rot_ros.ros.convert import time_seconds
 from rot_ros.ros.frames import FrameTree, quaternion_multiply, rotate_vector
 from rot_ros.ros.markers import coarsened, rut_grid_marker, terrain_marker
+from rot_ros.ros.names import ROOT
 from rot_ros.ros.telemetry import RoverTelemetry
-from rot_ros.rovers import get_concept
+from rot_ros.rovers import WHEEL_ORDER, get_concept
 from rot_ros.rovers.merge import merge_fixed_links
 from rot_ros.rovers.urdf import parse_urdf
 from rot_ros.scenario.loader import load_scenario
@@ -242,3 +248,73 @@ def test_robot_description_is_latched_for_late_subscribers(ros, run) -> None:
         assert got[-1].data == run["model"].urdf
     finally:
         ros.node.destroy_subscription(subscription)
+
+
+SAMPLED_TOPICS = {"odom": Odometry, "imu": Imu, "joint_states": JointState, "tf": TFMessage,
+                  "contact_forces": MarkerArray, "ruts": MarkerArray,
+                  **{f"wheel_forces/{wheel}": WrenchStamped for wheel in WHEEL_ORDER}}
+
+
+def _drive(telemetry: RoverTelemetry, run) -> None:
+    telemetry.begin(run["model"], None, soft=False, origin_time=1000.0)
+    for sample in run["samples"]:
+        telemetry.observe(sample)
+
+
+def _sampled(messages: list, kind) -> list:
+    """Decoded messages, without the ruts' delete-all marker that opens each run."""
+    decoded = [deserialize_message(data, kind) for data in messages]
+    return [m for m in decoded if not (kind is MarkerArray and m.markers
+                                       and m.markers[0].action == Marker.DELETEALL)]
+
+
+def test_a_replay_for_the_recorder_alone_goes_in_one_batch_of_the_same_messages(
+        ros, run) -> None:
+    namespace = f"{NAMESPACE}_batch"
+    recorder = Node(RECORDER_TELEMETRY_NAME, namespace=ROOT, context=ros.context)
+    ros.executor.add_node(recorder)
+    live: dict[str, list[bytes]] = defaultdict(list)
+    batches: list[TelemetryBatch] = []
+    subscriptions = [recorder.create_subscription(
+        kind, f"{namespace}/{name}", lambda data, name=name: live[name].append(data),
+        qos.telemetry(1000), raw=True) for name, kind in SAMPLED_TOPICS.items()]
+    subscriptions.append(recorder.create_subscription(
+        TelemetryBatch, f"{namespace}/{BATCH_TOPIC}", batches.append, qos.telemetry(10)))
+    telemetry = RoverTelemetry(ros.node, namespace, RATE)
+    try:
+        ros.wait_for(telemetry.start_batch, 10.0, "the recorder as the only subscriber")
+        _drive(telemetry, run)
+        telemetry.send_batch()
+        ros.wait_for(lambda: batches, 10.0, "the batch")
+        assert set(live) <= {"ruts"}  # the delete-all marker of begin(), nothing sampled
+        _drive(telemetry, run)  # no batch started: every message on its topic
+        ros.wait_for(lambda: len(live["odom"]) == len(run["published"]), 10.0,
+                     "the live odometry")
+        batch = batches[0]
+        entries: dict[str, list[bytes]] = defaultdict(list)
+        start = 0
+        for index, end in zip(batch.topic_of, batch.ends, strict=True):
+            entries[batch.topics[index]].append(batch.data[start:end].tobytes())
+            start = end
+        assert start == len(batch.data)
+        assert list(batch.stamps) == sorted(batch.stamps)
+        for name, kind in SAMPLED_TOPICS.items():
+            assert _sampled(entries[f"{namespace}/{name}"], kind) == \
+                _sampled(live[name], kind), name
+            # as long as on the wire between processes (decoders check the length): DDS
+            # pads to 4 bytes, which it leaves out within one process, as here
+            assert {len(e) for e in entries[f"{namespace}/{name}"]} <= {
+                len(d) + -len(d) % 4 for d in live[name]}, name
+        assert len(entries[f"{namespace}/odom"]) == len(run["published"])
+        # somebody else listening as well: live messages for everyone
+        other = ros.node.create_subscription(Odometry, f"{namespace}/odom", lambda _: None,
+                                             qos.telemetry(10))
+        ros.wait_for(lambda: telemetry._odom.get_subscription_count() == 2, 10.0,
+                     "the second subscriber")
+        assert not telemetry.start_batch()
+        ros.node.destroy_subscription(other)
+    finally:
+        for subscription in subscriptions:
+            recorder.destroy_subscription(subscription)
+        ros.executor.remove_node(recorder)
+        recorder.destroy_node()
