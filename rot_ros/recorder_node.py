@@ -42,6 +42,7 @@ from rclpy.task import Future
 
 from rot_interfaces.msg import TelemetryBatch
 from rot_ros.errors import ConfigError, RotError
+from rot_ros.record.batch import batch_entries
 from rot_ros.record.metadata import (
     DEFAULT_TELEMETRY_POLICY,
     RECORD_NAME,
@@ -57,7 +58,7 @@ from rot_ros.record.topics import (
     recorded,
     sim_namespace_of,
 )
-from rot_ros.record.writer import RunWriter
+from rot_ros.record.writer import RecordingError, RunWriter
 from rot_ros.ros import names, qos
 from rot_ros.ros.parameters import declare_float, declare_int, declare_string
 from rot_ros.ros.spin import watch_parent
@@ -238,24 +239,26 @@ class RecorderNode(Node):
 
     def _write_batch(self, batch: TelemetryBatch) -> None:
         """Write each entry of a replay's telemetry batch to its own topic's channel, in
-        order, logged at the batch's arrival."""
+        order, logged at the batch's arrival (a malformed batch is refused whole)."""
         received = time.time_ns()
-        channels = [self.writer.channel(topic) for topic in batch.topics]
-        if None in channels:  # a topic discovered since the last look
+        try:
+            entries = batch_entries(batch.topics, batch.topic_of, batch.stamps, batch.ends,
+                                    batch.data.tobytes())
+        except RecordingError as error:
+            self.get_logger().error(f"not recording a batch: {error}")
+            return
+        channels = {topic: self.writer.channel(topic) for topic in batch.topics}
+        if None in channels.values():  # a topic discovered since the last look
             self._subscribe_new_topics()
-            channels = [self.writer.channel(topic) for topic in batch.topics]
-        missing = [t for t, c in zip(batch.topics, channels, strict=True) if c is None]
+            channels = {topic: self.writer.channel(topic) for topic in batch.topics}
+        missing = [topic for topic, channel in channels.items() if channel is None]
         if missing:
             self.get_logger().warning(f"telemetry batch: not recording {', '.join(missing)} "
                                       "(topics not on the graph)")
-        data = batch.data.tobytes()
-        start = 0
-        for k, (topic, stamp, end) in enumerate(zip(batch.topic_of, batch.stamps, batch.ends,
-                                                   strict=True)):
-            channel = channels[topic]
+        for k, entry in enumerate(entries):
+            channel = channels[entry.topic]
             if channel is not None:
-                self.writer.write(channel, data[start:end], received + k, stamp)
-            start = end
+                self.writer.write(channel, entry.data, received + k, entry.stamp)
         self._last_message = time.monotonic()
 
     def drain(self, executor: SingleThreadedExecutor) -> None:
