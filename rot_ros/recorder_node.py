@@ -159,6 +159,9 @@ class RecorderNode(Node):
         self._ignored: set[str] = set()
         self._recorded: dict[str, object] = {}
         self._last_message = 0.0  # monotonic time of the last message but a heartbeat
+        # discovery runs in the timer and, for a batch naming a topic not seen yet, in the
+        # telemetry thread: one at a time, or a topic could get two subscriptions
+        self._discovery_lock = threading.Lock()
         self._group = MutuallyExclusiveCallbackGroup()
         self._discovery_period_ns = round(discovery * 1e9)
         self._last_new_topic = time.monotonic()
@@ -182,6 +185,10 @@ class RecorderNode(Node):
             self._discovery.timer_period_ns = period
 
     def _subscribe_new_topics(self) -> None:
+        with self._discovery_lock:
+            self._subscribe_new_topics_now()
+
+    def _subscribe_new_topics_now(self) -> None:
         for topic, types in self.get_topic_names_and_types():
             if topic in self._recorded or topic in self._ignored or not recorded(topic):
                 continue
