@@ -159,9 +159,6 @@ class RecorderNode(Node):
         self._ignored: set[str] = set()
         self._recorded: dict[str, object] = {}
         self._last_message = 0.0  # monotonic time of the last message but a heartbeat
-        # discovery runs in the timer and, for a batch naming a topic not seen yet, in the
-        # telemetry thread: one at a time, or a topic could get two subscriptions
-        self._discovery_lock = threading.Lock()
         self._group = MutuallyExclusiveCallbackGroup()
         self._discovery_period_ns = round(discovery * 1e9)
         self._last_new_topic = time.monotonic()
@@ -185,10 +182,6 @@ class RecorderNode(Node):
             self._discovery.timer_period_ns = period
 
     def _subscribe_new_topics(self) -> None:
-        with self._discovery_lock:
-            self._subscribe_new_topics_now()
-
-    def _subscribe_new_topics_now(self) -> None:
         for topic, types in self.get_topic_names_and_types():
             if topic in self._recorded or topic in self._ignored or not recorded(topic):
                 continue
@@ -254,14 +247,12 @@ class RecorderNode(Node):
         except RecordingError as error:
             self.get_logger().error(f"not recording a batch: {error}")
             return
+        # a sim node batches only topics this recorder subscribes to, so each has its channel
         channels = {topic: self.writer.channel(topic) for topic in batch.topics}
-        if None in channels.values():  # a topic discovered since the last look
-            self._subscribe_new_topics()
-            channels = {topic: self.writer.channel(topic) for topic in batch.topics}
         missing = [topic for topic, channel in channels.items() if channel is None]
         if missing:
             self.get_logger().warning(f"telemetry batch: not recording {', '.join(missing)} "
-                                      "(topics not on the graph)")
+                                      "(not subscribed to)")
         for k, entry in enumerate(entries):
             channel = channels[entry.topic]
             if channel is not None:

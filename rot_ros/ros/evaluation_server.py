@@ -272,7 +272,7 @@ class EvaluationServer:
             try:
                 return self._replay(kept, observer, should_stop)
             finally:
-                if telemetry is not None:
+                if batched:
                     telemetry.send_batch()
         samples: list[Sample] = []
         if self.retained.enabled:
