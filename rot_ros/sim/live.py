@@ -167,10 +167,14 @@ class LiveRun:
         self._steer_targets = {wheel.name: command.steer for wheel, command
                                in zip(self.model.wheels, commands, strict=True)
                                if command.steer is not None}
-        self._gate_drive()
+        self._gate_drive(new_speeds=True)
 
-    def _gate_drive(self) -> None:
-        """Drive at the commanded speeds scaled down by the current steering error."""
+    def _gate_drive(self, *, new_speeds: bool = False) -> None:
+        """Drive at the commanded speeds scaled down by the current steering error.
+
+        Args:
+            new_speeds: The commanded speeds changed, so drive even at an unchanged scale.
+        """
         scale = 1.0
         if self._steer_targets:
             joints = [self._steer_joints[name] for name in self._steer_targets]
@@ -178,7 +182,7 @@ class LiveRun:
             error = max(abs(state[0] - target) for state, target
                         in zip(states, self._steer_targets.values(), strict=True))
             scale = max(CREEP, 1.0 - error / STEER_TOLERANCE)
-        if scale != self._scale:
+        if new_speeds or scale != self._scale:
             self._scale = scale
             self.drive_wheels([speed * scale for speed in self._speeds])
 
