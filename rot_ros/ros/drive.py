@@ -4,9 +4,9 @@ The physics advances continuously at ``real_time_factor`` times the wall clock (
 as it can when the machine cannot keep up). ``geometry_msgs/Twist`` messages on
 ``cmd_vel`` set the body's forward speed (``linear.x``) and yaw rate (``angular.z``),
 which become steering angles and wheel speeds (:func:`rot_ros.sim.live.wheel_commands`);
-without a new command for ``cmd_vel_timeout``
-seconds the rover brakes. ``reset`` (``std_srvs/Trigger``) puts the rover back at the
-start on fresh soil; a diverging simulation resets itself.
+once the commands stopped for ``cmd_vel_timeout`` seconds the rover brakes
+(:class:`rot_ros.sim.command_timeout.CommandTimeout`). ``reset`` (``std_srvs/Trigger``) puts
+the rover back at the start on fresh soil; a diverging simulation resets itself.
 """
 
 from __future__ import annotations
@@ -25,6 +25,7 @@ from rot_ros.ros import qos
 from rot_ros.ros.telemetry import RoverTelemetry
 from rot_ros.rovers import RoverModel
 from rot_ros.scenario.model import Scenario, TerrainType
+from rot_ros.sim.command_timeout import CommandTimeout
 from rot_ros.sim.live import LiveRun
 from rot_ros.terrain import ComponentsDB
 
@@ -56,10 +57,8 @@ class DriveController:
         self.components = components
         self.telemetry = telemetry
         self.real_time_factor = real_time_factor
-        self.cmd_vel_timeout = cmd_vel_timeout
         self.command = (0.0, 0.0)
-        self._last_command = -math.inf
-        self._braked = True
+        self._timeout = CommandTimeout(cmd_vel_timeout)
         self._lock = threading.Lock()  # close() comes from another thread than the physics
         self._closed = False
         self.run = self._start()
@@ -106,8 +105,7 @@ class DriveController:
             if self._closed:
                 return
             self.command = (linear, angular)
-            self._last_command = time.monotonic()
-            self._braked = False
+            self._timeout.command(time.monotonic())
             self.run.command(linear, angular)
 
     def _tick(self) -> None:
@@ -117,11 +115,9 @@ class DriveController:
 
     def _advance(self) -> None:
         now = time.monotonic()
-        if (not self._braked and self.cmd_vel_timeout > 0.0
-                and now - self._last_command > self.cmd_vel_timeout):
+        if self._timeout.expired(now):
             self.command = (0.0, 0.0)
             self.run.command(0.0, 0.0)
-            self._braked = True
         target = (now - self._wall_origin) * self.real_time_factor
         run = self.run
         try:
