@@ -103,9 +103,16 @@ def test_forward_command_moves_the_odometry_forward(processes, driven) -> None:
     assert abs(end.y - start.y) < 0.1
 
 
-def test_brakes_when_commands_stop(driven) -> None:
-    _, odometry = driven
-    time.sleep(1.5)
+def test_brakes_when_commands_stop(ros, driven) -> None:
+    process, odometry = driven
+    stopped = time_seconds(odometry[-1][1].header.stamp)
+    wall = time.monotonic()
+    # 1.5 s of wall clock and 2 s of simulated time after the last command: the brake comes
+    # 0.5 s after it; a stall of the sim node or of this process delays both clocks alike
+    ros.wait_for(lambda: (time.monotonic() - wall > 1.5
+                          and time_seconds(odometry[-1][1].header.stamp) - stopped > 2.0)
+                 or process.returncode is not None, 30.0, "2 s of odometry after the commands")
+    assert process.returncode is None, log_text(process.log_path)
     assert abs(odometry[-1][1].twist.twist.linear.x) < 0.03
 
 
