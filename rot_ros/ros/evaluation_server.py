@@ -130,6 +130,7 @@ class EvaluationServer:
         self.recorded = recorded
         self._progress = time.monotonic()  # last sign of life of the running evaluation
         self._stalled = False
+        self._closed = False  # no more heartbeats: the node may be destroyed
         self._announced = ""  # state of the last heartbeat
         self._status = qos.create_publisher(node, WorkerStatus, names.WORKERS_TOPIC,
                                            qos.latched())
@@ -153,6 +154,11 @@ class EvaluationServer:
 
     def _beat(self) -> None:
         """The periodic heartbeat, withheld while a running evaluation has hung."""
+        with self._lock:  # close() may destroy the node once it has cancelled the timer
+            if not self._closed:
+                self._heartbeat()
+
+    def _heartbeat(self) -> None:
         stalled = self._held > 0 and time.monotonic() - self._progress > self.stall_timeout
         if stalled != self._stalled:
             self._stalled = stalled
@@ -363,5 +369,7 @@ class EvaluationServer:
         self.publish_status()
         # the node exits next: let the subscribers have the last heartbeat first
         self._status.wait_for_all_acked(Duration(seconds=STOPPING_ACK_S))
-        self._timer.cancel()
+        with self._lock:  # a heartbeat already under way ends first
+            self._closed = True
+            self._timer.cancel()
         self._server.destroy()

@@ -137,3 +137,13 @@ def test_a_telemetry_goal_for_a_design_run_before_publishes_the_kept_run(ros) ->
              for m in fresh]
     assert [(m.pose.pose.position.x, m.pose.pose.position.z, m.twist.twist.linear.x)
             for m in replayed[:len(fresh)]] == poses
+
+
+
+def test_a_heartbeat_that_comes_after_the_server_closed_does_nothing(ros) -> None:
+    # rclpy's executor may run a timer callback it took before the node was removed after the
+    # node is destroyed; the heartbeat then touched the node, and its error ended the spin
+    with in_process_server(ros, "late_beat", heartbeat_period=60.0) as server:
+        pass
+    server._beat()  # what the executor calls for the timer
+    assert ros.in_group(lambda: "spinning", 10.0) == "spinning"
