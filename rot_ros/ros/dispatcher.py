@@ -320,6 +320,8 @@ class Dispatcher:
     def _note_status(self, msg: WorkerStatus) -> None:
         now = time.monotonic()
         with self._condition:
+            if self._closed:  # the node may be destroyed (a heartbeat the executor took before)
+                return
             worker = self.workers.get(msg.action_name)
             if worker is None:
                 if msg.state == WorkerStatus.STATE_STOPPING:

@@ -12,6 +12,7 @@ from rclpy.node import Node
 from ros_helpers import in_process_server
 
 from rot_interfaces.action import Evaluate
+from rot_interfaces.msg import WorkerStatus
 from rot_ros.ros.convert import DesignSpec
 from rot_ros.ros.dispatcher import FORGOTTEN_UNCOUNTED, Dispatcher, Job
 from rot_ros.scenario.loader import load_scenario
@@ -69,3 +70,15 @@ def test_a_forgotten_goal_is_sent_again(ros, forgotten, status, attempts) -> Non
             dispatcher.close()
             ros.executor.remove_node(node)
             node.destroy_node()
+
+
+def test_a_heartbeat_that_comes_after_the_dispatcher_closed_does_nothing(ros) -> None:
+    # rclpy's executor may run a subscription callback it took before the node was removed
+    # once the node is destroyed: a new worker's heartbeat then made an action client on it
+    node = Node("closed_dispatcher", namespace="/rot/test", context=ros.context)
+    dispatcher = Dispatcher(node, max_attempts=3)
+    dispatcher.close()
+    node.destroy_node()
+    dispatcher._on_status(WorkerStatus(node_name="/rot/late", action_name="/rot/late/evaluate",
+                                       scenario=SCENARIO, state=WorkerStatus.STATE_IDLE))
+    assert not dispatcher.workers
