@@ -30,6 +30,7 @@ publisher = node.create_publisher(Twist, sys.argv[1], 10)
 linear, angular, duration = (float(v) for v in sys.argv[2:5])
 while publisher.get_subscription_count() == 0:
     time.sleep(0.05)
+time.sleep(0.5)  # the drive node's reader may not have matched this writer yet
 end = time.monotonic() + duration
 while time.monotonic() < end:
     msg = Twist()
@@ -71,18 +72,40 @@ def teleop(processes, linear: float, angular: float, duration: float):
     assert sender.popen.wait(timeout=duration + 30.0) == 0, log_text(sender.log_path)
 
 
+def drive(ros, processes, driven, linear: float, angular: float, duration: float = 2.0
+          ) -> tuple[Odometry, list[Odometry]]:
+    """Send commands from another process, then wait until the watchdog has braked.
+
+    Returns:
+        The odometry before the commands, and every odometry message since.
+    """
+    process, odometry = driven
+    count = len(odometry)
+    before = odometry[-1][1]
+    teleop(processes, linear, angular, duration)
+    stopped = time_seconds(odometry[-1][1].header.stamp)
+    wall = time.monotonic()
+    # 1.5 s of wall clock and 2 s of simulated time after the last command: the brake comes
+    # 0.5 s after it; a stall of the sim node or of this process delays both clocks alike
+    ros.wait_for(lambda: (time.monotonic() - wall > 1.5
+                          and time_seconds(odometry[-1][1].header.stamp) - stopped > 2.0)
+                 or process.returncode is not None, 30.0, "2 s of odometry after the commands")
+    assert process.returncode is None, log_text(process.log_path)
+    return before, [message for _, message in odometry[count:]]
+
+
 def test_runs_at_the_real_time_factor(ros, driven) -> None:
     process, odometry = driven
     start = len(odometry)
-    ros.wait_for(lambda: len(odometry) >= start + 40 or process.returncode is not None, 30.0,
-                 "40 more odometry messages")
+    ros.wait_for(lambda: len(odometry) >= start + 120 or process.returncode is not None, 30.0,
+                 "120 more odometry messages")
     assert process.returncode is None, log_text(process.log_path)
-    # the median over windows of 10 messages: one message received late (a stall of this
-    # process) would bend a rate taken from the first and last message alone
-    received = odometry[start:]
+    # the median of the rates between messages 60 apart: a stall of either process makes a
+    # burst of messages, which bends a rate taken between neighbours or from two messages
+    received = odometry[start:start + 120]
     rates = [(time_seconds(later.header.stamp) - time_seconds(earlier.header.stamp))
              / (wall1 - wall0)
-             for (wall0, earlier), (wall1, later) in zip(received[:-10], received[10:],
+             for (wall0, earlier), (wall1, later) in zip(received[:60], received[60:],
                                                           strict=True)]
     assert statistics.median(rates) == pytest.approx(REAL_TIME_FACTOR, rel=0.25)
 
@@ -93,34 +116,31 @@ def test_standing_still_without_commands(driven) -> None:
     assert max(speeds) < 0.02
 
 
-def test_forward_command_moves_the_odometry_forward(processes, driven) -> None:
-    _, odometry = driven
-    start = odometry[-1][1].pose.pose.position
-    teleop(processes, 0.2, 0.0, 2.0)
-    end = odometry[-1][1].pose.pose.position
-    # 2 s of commands at twice real time is 4 s of driving at 0.2 m/s: 0.8 m ideally
-    assert 0.4 < end.x - start.x < 0.9
+def test_forward_command_moves_the_odometry_forward(ros, processes, driven) -> None:
+    before, run = drive(ros, processes, driven, 0.2, 0.0)
+    start, end = before.pose.pose.position, run[-1].pose.pose.position
+    # 2 s of commands at twice real time and 1 s until the watchdog brakes: 4-5 s at
+    # 0.2 m/s, 0.8-1 m, less what the drive node missed while it matched the teleop
+    assert 0.3 < end.x - start.x < 1.1
     assert abs(end.y - start.y) < 0.1
+    # the body-frame speed follows the command, and the position agrees with it
+    moving = [m.twist.twist.linear.x for m in run if m.twist.twist.linear.x > 0.1]
+    assert statistics.median(moving) == pytest.approx(0.2, rel=0.2)
+    travelled = sum(0.5 * (a.twist.twist.linear.x + b.twist.twist.linear.x)
+                    * (time_seconds(b.header.stamp) - time_seconds(a.header.stamp))
+                    for a, b in zip([before, *run[:-1]], run, strict=True))
+    assert end.x - start.x == pytest.approx(travelled, abs=0.05)
 
 
-def test_brakes_when_commands_stop(ros, driven) -> None:
-    process, odometry = driven
-    stopped = time_seconds(odometry[-1][1].header.stamp)
-    wall = time.monotonic()
-    # 1.5 s of wall clock and 2 s of simulated time after the last command: the brake comes
-    # 0.5 s after it; a stall of the sim node or of this process delays both clocks alike
-    ros.wait_for(lambda: (time.monotonic() - wall > 1.5
-                          and time_seconds(odometry[-1][1].header.stamp) - stopped > 2.0)
-                 or process.returncode is not None, 30.0, "2 s of odometry after the commands")
-    assert process.returncode is None, log_text(process.log_path)
-    assert abs(odometry[-1][1].twist.twist.linear.x) < 0.03
+def test_brakes_when_commands_stop(ros, processes, driven) -> None:
+    _, run = drive(ros, processes, driven, 0.2, 0.0, duration=1.0)
+    assert max(m.twist.twist.linear.x for m in run) > 0.1
+    assert abs(run[-1].twist.twist.linear.x) < 0.03
 
 
-def test_positive_yaw_rate_turns_left(processes, driven) -> None:
-    _, odometry = driven
-    before = yaw(odometry[-1][1])
-    teleop(processes, 0.0, 0.4, 2.0)
-    turned = (yaw(odometry[-1][1]) - before + math.pi) % (2.0 * math.pi) - math.pi
+def test_positive_yaw_rate_turns_left(ros, processes, driven) -> None:
+    before, run = drive(ros, processes, driven, 0.0, 0.4)
+    turned = (yaw(run[-1]) - yaw(before) + math.pi) % (2.0 * math.pi) - math.pi
     assert turned > 0.1
 
 
