@@ -38,3 +38,7 @@ class PhysicsError(RotError):
 
 class SimulationDivergedError(RotError):
     """A simulation produced non-finite or exploding states."""
+
+
+class TemplateError(RotError):
+    """A message template's slot cannot be located in the message's serialized bytes."""

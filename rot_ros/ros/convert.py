@@ -112,13 +112,19 @@ def _pairs(names, values, what: str, msg: ResultMsg) -> dict[str, float]:
     return dict(zip(names, values, strict=True))
 
 
-def time_msg(seconds: float) -> Time:
-    """A ``builtin_interfaces/Time`` from seconds since the epoch (or any origin)."""
+def stamp_parts(seconds: float) -> tuple[int, int]:
+    """``(sec, nanosec)`` of a stamp given in seconds since the epoch (or any origin)."""
     whole = math.floor(seconds)
     nanoseconds = round((seconds - whole) * 1e9)
     if nanoseconds >= 1_000_000_000:
         whole, nanoseconds = whole + 1, nanoseconds - 1_000_000_000
-    return Time(sec=int(whole), nanosec=int(nanoseconds))
+    return int(whole), int(nanoseconds)
+
+
+def time_msg(seconds: float) -> Time:
+    """A ``builtin_interfaces/Time`` from seconds since the epoch (or any origin)."""
+    sec, nanosec = stamp_parts(seconds)
+    return Time(sec=sec, nanosec=nanosec)
 
 
 def time_seconds(stamp: Time) -> float:

@@ -31,11 +31,16 @@ A recorder (:mod:`rot_ros.recorder_node`) subscribes to a topic a moment after i
 publisher appears; :meth:`RoverTelemetry.wait_for_recorder` holds a run until it has, so
 that the recording misses none of the run's first messages.
 
+The sampled messages are made serialized: each run's layouts are serialized once
+(:class:`~rot_ros.ros.cdr_template.CdrTemplate`) and every sample's numbers are written into
+a copy, which costs a few microseconds against some 50 us for filling an rclpy message and
+serializing it, and rclpy publishes the bytes as they are.
+
 A run published again from memory (a replay) when the recorder is the only subscriber goes
 out as one ``telemetry_batch`` message (rot_interfaces/TelemetryBatch) of the sampled
-messages, serialized, instead of a dozen messages per sample: serializing one costs some
-10 us, publishing one about 100 us on this VM, and the recorder takes one message instead
-of a thousand. It writes each entry to its own topic, so the recording is the same.
+messages instead of a dozen messages per sample: publishing one costs some 15-100 us on
+this VM, and the recorder takes one message instead of a thousand. It writes each entry to
+its own topic, so the recording is the same.
 """
 
 from __future__ import annotations
@@ -58,7 +63,8 @@ from visualization_msgs.msg import Marker, MarkerArray
 from rot_interfaces.msg import Design, TelemetryBatch
 from rot_ros.record.topics import BATCH_TOPIC, RECORDER_NAME, RECORDER_TELEMETRY_NAME
 from rot_ros.ros import names, qos
-from rot_ros.ros.convert import time_msg
+from rot_ros.ros.cdr_template import CdrTemplate, Slot, stamp_slot, vector_slot
+from rot_ros.ros.convert import stamp_parts, time_msg
 from rot_ros.ros.frames import FrameTree, Transform, quaternion_conjugate, rotate_vector
 from rot_ros.ros.markers import delete_all, rut_grid_marker, rut_track_markers
 from rot_ros.ros.terrain_message import TerrainMessage
@@ -101,7 +107,8 @@ def _transform_msg(transform: Transform, stamp) -> TransformStamped:
 
 
 def _force_arrows(count: int) -> MarkerArray:
-    """One arrow per wheel (its two points are set by :func:`_aim_arrows`)."""
+    """One arrow per wheel, from its contact point along its ground force (the two points
+    are each sample's)."""
     markers = []
     for index in range(count):
         marker = Marker(ns="contact_forces", id=index, type=Marker.ARROW, action=Marker.ADD)
@@ -114,59 +121,62 @@ def _force_arrows(count: int) -> MarkerArray:
     return MarkerArray(markers=markers)
 
 
-def _aim_arrows(arrows: MarkerArray, points: np.ndarray, forces: np.ndarray, stamp) -> None:
-    """Each wheel's arrow from its contact point along its ground force."""
-    ends = points + FORCE_ARROW_SCALE * forces
-    for marker, point, end in zip(arrows.markers, points, ends, strict=True):
-        marker.header.stamp = stamp
-        start, tip = marker.points
-        _set_vector(start, point)
-        _set_vector(tip, end)
-
-
 def _listened(publisher: Publisher) -> bool:
     return publisher.get_subscription_count() > 0
 
 
-def _set_vector(target, values: np.ndarray) -> None:
-    target.x, target.y, target.z = (float(values[0]), float(values[1]), float(values[2]))
+class _SampleTemplates:
+    """The serialized layouts of one run's sampled messages, refilled for every sample.
 
-
-def _set_quaternion(target, values: np.ndarray) -> None:
-    target.x, target.y, target.z, target.w = (float(values[0]), float(values[1]),
-                                              float(values[2]), float(values[3]))
-
-
-class _SampleMessages:
-    """The messages of one run's samples, built once and refilled for every sample.
-
-    Building rclpy messages field by field from their classes cost more than publishing
-    them; the frame ids, joint names and arrow styles are the same for the whole run.
+    The frame ids, joint names and arrow styles are the same for the whole run; filling
+    rclpy messages field by field and serializing them cost more than publishing them.
     """
 
     def __init__(self, frames: FrameTree, wheels: list[str]) -> None:
-        self.odom = Odometry(child_frame_id=frames.root)
-        self.odom.header.frame_id = WORLD_FRAME
-        self.imu = Imu()
-        self.imu.header.frame_id = frames.root
-        self.joints = JointState(name=frames.moving_joint_names)
-        self.wrenches = [WrenchStamped() for _ in wheels]
-        for wrench in self.wrenches:
-            wrench.header.frame_id = WORLD_FRAME
-        self.arrows = _force_arrows(len(wheels))
+        stamp = stamp_slot("header.stamp")
+        odom = Odometry(child_frame_id=frames.root)
+        odom.header.frame_id = WORLD_FRAME
+        self.odom = CdrTemplate(odom, [
+            stamp, vector_slot("pose.pose.position"), vector_slot("pose.pose.orientation", "xyzw"),
+            vector_slot("twist.twist.linear"), vector_slot("twist.twist.angular")])
+        imu = Imu()
+        imu.header.frame_id = frames.root
+        self.imu = CdrTemplate(imu, [
+            stamp, vector_slot("orientation", "xyzw"), vector_slot("angular_velocity"),
+            vector_slot("linear_acceleration")])
+        names_ = frames.moving_joint_names
+        joints = JointState(name=names_, position=[0.0] * len(names_))
+        self.joints = CdrTemplate(joints, [stamp, Slot("position")],
+                                  trim=_joint_state_cdr_size(joints))
+        wrench = WrenchStamped()
+        wrench.header.frame_id = WORLD_FRAME
+        self.wrench = CdrTemplate(wrench, [stamp, vector_slot("wrench.force")])
+        self.arrows = CdrTemplate(_force_arrows(len(wheels)), [
+            slot for index in range(len(wheels)) for slot in (
+                stamp_slot(f"markers.{index}.header.stamp"),
+                vector_slot(f"markers.{index}.points.0"),
+                vector_slot(f"markers.{index}.points.1"))])
         zeros = np.zeros(len(frames.joints))
         base = Transform(WORLD_FRAME, frames.root, np.zeros(3), np.array([0.0, 0.0, 0.0, 1.0]))
-        self.tf = TFMessage(transforms=[
-            _transform_msg(t, time_msg(0.0))
-            for t in [base, *frames.joint_transforms(zeros, moving=True)]])
+        transforms = [base, *frames.joint_transforms(zeros, moving=True)]
+        self.tf = CdrTemplate(TFMessage(transforms=[
+            _transform_msg(t, time_msg(0.0)) for t in transforms]), [
+            slot for index in range(len(transforms)) for slot in (
+                stamp_slot(f"transforms.{index}.header.stamp"),
+                vector_slot(f"transforms.{index}.transform.translation"),
+                vector_slot(f"transforms.{index}.transform.rotation", "xyzw"))])
 
-    def fill_tf(self, transforms: list[Transform], stamp) -> TFMessage:
+    def fill_tf(self, transforms: list[Transform], stamp: tuple[int, int]) -> bytes:
         """The TF message of one sample (transforms in the order of the first)."""
-        for msg, transform in zip(self.tf.transforms, transforms, strict=True):
-            msg.header.stamp = stamp
-            _set_vector(msg.transform.translation, transform.translation)
-            _set_quaternion(msg.transform.rotation, transform.rotation)
-        return self.tf
+        return self.tf.fill([values for transform in transforms for values in (
+            stamp, transform.translation, transform.rotation)])
+
+    def fill_arrows(self, points: np.ndarray, forces: np.ndarray, stamp: tuple[int, int]
+                    ) -> bytes:
+        """Each wheel's arrow from its contact point along its ground force."""
+        ends = points + FORCE_ARROW_SCALE * forces
+        return self.arrows.fill([values for point, end in zip(points, ends, strict=True)
+                                 for values in (stamp, point, end)])
 
 
 def _aligned(offset: int, size: int) -> int:
@@ -210,8 +220,7 @@ class _Batch:
         self.chunks: list[bytes] = []
         self.size = 0
 
-    def add(self, topic: str, message: object) -> None:
-        data = _wire_bytes(message)
+    def add(self, topic: str, data: bytes) -> None:
         self.size += len(data)
         self.topic_of.append(self.topics.setdefault(topic, len(self.topics)))
         self.stamps.append(time.time_ns())
@@ -268,7 +277,7 @@ class RoverTelemetry:
                                                      qos.telemetry(RUNS_LATCHED))
         self._batch: _Batch | None = None  # collecting a batch instead of publishing
         self._frames: FrameTree | None = None
-        self._messages: _SampleMessages | None = None
+        self._messages: _SampleTemplates | None = None
         self._wheels: list[str] = []
         self._widths: list[float] = []
         self._origin = 0.0
@@ -319,11 +328,12 @@ class RoverTelemetry:
         if batch is not None and batch.chunks:
             self._batch_publisher.publish(batch.message())
 
-    def _send(self, publisher: Publisher, message: object) -> None:
+    def _send(self, publisher: Publisher, data: bytes) -> None:
+        """Publish a serialized message, or add it to the batch being collected."""
         if self._batch is not None:
-            self._batch.add(publisher.topic_name, message)
+            self._batch.add(publisher.topic_name, data)
         else:
-            publisher.publish(message)
+            publisher.publish(data)
 
     def watched(self) -> bool:
         """Whether anyone listens to any telemetry topic (else a run can skip telemetry)."""
@@ -372,7 +382,7 @@ class RoverTelemetry:
         """
         self._frames = FrameTree(model.urdf)
         self._wheels = [w.name for w in model.wheels]
-        self._messages = _SampleMessages(self._frames, self._wheels)
+        self._messages = _SampleTemplates(self._frames, self._wheels)
         self._widths = [w.width for w in model.wheels]
         self._origin = origin_time
         self._next_due = 0.0
@@ -434,50 +444,35 @@ class RoverTelemetry:
         """Publish the messages of one sample now (no decimation)."""
         frames, messages = self._frames, self._messages
         assert frames is not None and messages is not None
-        stamp = time_msg(self._origin + sample.time)
+        stamp = stamp_parts(self._origin + sample.time)
         position, orientation = frames.root_pose(sample.base_position, sample.base_orientation)
         to_body = quaternion_conjugate(orientation)
+        body_rates = rotate_vector(to_body, sample.base_angular_velocity)
 
-        # a message nobody listens to is not filled: telemetry costs nothing unwatched
+        # a message nobody listens to is not made: telemetry costs nothing unwatched
         if _listened(self._odom):
-            odom = messages.odom
-            odom.header.stamp = stamp
-            _set_vector(odom.pose.pose.position, position)
-            _set_quaternion(odom.pose.pose.orientation, orientation)
-            _set_vector(odom.twist.twist.linear,
-                        rotate_vector(to_body, sample.base_linear_velocity))
-            _set_vector(odom.twist.twist.angular,
-                        rotate_vector(to_body, sample.base_angular_velocity))
-            self._send(self._odom, odom)
+            self._send(self._odom, messages.odom.fill([
+                stamp, position, orientation,
+                rotate_vector(to_body, sample.base_linear_velocity), body_rates]))
 
         if _listened(self._imu):
-            imu = messages.imu
-            imu.header.stamp = stamp
-            _set_quaternion(imu.orientation, orientation)
-            _set_vector(imu.angular_velocity,
-                        rotate_vector(to_body, sample.base_angular_velocity))
             # an accelerometer measures acceleration minus gravity (at rest: 1 g upwards)
-            _set_vector(imu.linear_acceleration,
-                        rotate_vector(to_body, self._acceleration - sample.gravity))
-            self._send(self._imu, imu)
+            self._send(self._imu, messages.imu.fill([
+                stamp, orientation, body_rates,
+                rotate_vector(to_body, self._acceleration - sample.gravity)]))
 
         if _listened(self._joints):
-            joints = messages.joints
-            joints.header.stamp = stamp
-            joints.position = frames.moving_positions(sample.joint_positions).tolist()
-            self._send(self._joints, joints)
+            self._send(self._joints, messages.joints.fill([
+                stamp, frames.moving_positions(sample.joint_positions)]))
 
-        for name, wrench, force in zip(self._wheels, messages.wrenches, sample.wheel_forces,
-                                       strict=True):
+        for name, force in zip(self._wheels, sample.wheel_forces, strict=True):
             publisher = self._wheel_publishers[name]
             if _listened(publisher):
-                wrench.header.stamp = stamp
-                _set_vector(wrench.wrench.force, force)
-                self._send(publisher, wrench)
+                self._send(publisher, messages.wrench.fill([stamp, force]))
 
         if _listened(self._forces):
-            _aim_arrows(messages.arrows, sample.contact_points, sample.wheel_forces, stamp)
-            self._send(self._forces, messages.arrows)
+            self._send(self._forces, messages.fill_arrows(sample.contact_points,
+                                                          sample.wheel_forces, stamp))
 
         if _listened(self._tf):
             base = Transform(WORLD_FRAME, frames.root, position, orientation)
@@ -489,10 +484,11 @@ class RoverTelemetry:
         self._last_ruts = sample.time
         if not _listened(self._ruts):
             return
+        stamp_msg = time_msg(self._origin + sample.time)
         if grid is not None and relief is not None:
-            self._send(self._ruts, MarkerArray(markers=[
-                rut_grid_marker(grid, relief, WORLD_FRAME, stamp)]))
+            self._send(self._ruts, _wire_bytes(MarkerArray(markers=[
+                rut_grid_marker(grid, relief, WORLD_FRAME, stamp_msg)])))
         elif any(self._tracks):
             tracks = [np.array(track) if track else np.zeros((0, 3)) for track in self._tracks]
-            self._send(self._ruts, MarkerArray(markers=rut_track_markers(
-                tracks, self._widths, WORLD_FRAME, stamp)))
+            self._send(self._ruts, _wire_bytes(MarkerArray(markers=rut_track_markers(
+                tracks, self._widths, WORLD_FRAME, stamp_msg))))
