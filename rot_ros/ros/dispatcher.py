@@ -13,7 +13,10 @@ again, on any worker, when
   keeps saying ``idle`` without the result (the worker was restarted),
 - the goal is rejected (the worker was busy after all) or aborted (the worker failed), or
   the worker no longer knows it when its result is asked for (the result expired),
-- the goal gets no answer within :data:`GOAL_RESPONSE_TIMEOUT` (request or answer lost),
+- the goal gets no answer within :data:`GOAL_RESPONSE_TIMEOUT` (request or answer lost), or
+  within :data:`FIRST_RESPONSE_TIMEOUT` from a worker that has answered none yet (a server
+  drops the answer to a client it has not discovered yet, which a new worker's first
+  goal often meets),
 - no result came within the job's timeout (the goal is then cancelled);
 
 after ``max_attempts`` failed attempts (a rejection is no failure, nor are the first
@@ -63,6 +66,10 @@ FORGOTTEN_UNCOUNTED = 2
 """Attempts of a job whose worker no longer knows the goal that are retried uncounted."""
 GOAL_RESPONSE_TIMEOUT = 15.0
 """Seconds to wait for a worker to accept or reject a goal before trying again."""
+FIRST_RESPONSE_TIMEOUT = 3.0
+"""The same for a worker that has answered no goal yet: rmw drops the answer to a request
+whose client the server has not discovered yet ("failed to send response"), which cost a
+demo 15 s in one run of several; an answer comes within milliseconds otherwise."""
 
 
 @dataclass(frozen=True)
@@ -107,6 +114,7 @@ class Worker:
         wait_for_idle_after: A given-up job may still run on it: wait for a heartbeat that
             says idle, received after this instant (monotonic) [s].
         gone: Declared gone (its jobs went elsewhere); a new heartbeat brings it back.
+        answered: It has answered a goal (so it has discovered this client).
     """
 
     action_name: str
@@ -120,6 +128,7 @@ class Worker:
     blocked_until: float = 0.0
     wait_for_idle_after: float | None = None
     gone: bool = False
+    answered: bool = False
 
 
 @dataclass(eq=False)  # compared and hashed by identity: a set holds the running ones
@@ -403,12 +412,13 @@ class Dispatcher:
                 attempt.worker.wait_for_idle_after = now
                 self._give_up(attempt, f"no result within {attempt.allowance:g} s on "
                                        f"{attempt.worker.node_name}", status=Status.TIMEOUT)
-            elif attempt.goal is None and now - attempt.started > GOAL_RESPONSE_TIMEOUT:
+            elif attempt.goal is None and now - attempt.started > (
+                    limit := GOAL_RESPONSE_TIMEOUT if attempt.worker.answered
+                    else FIRST_RESPONSE_TIMEOUT):
                 # the request or its answer was lost (a service just discovered, a flood):
                 # try again; should the goal run after all, its result still counts first
                 attempt.worker.blocked_until = now + REJECT_BACKOFF
-                self._give_up(attempt, f"no answer to the goal within "
-                                       f"{GOAL_RESPONSE_TIMEOUT:g} s from "
+                self._give_up(attempt, f"no answer to the goal within {limit:g} s from "
                                        f"{attempt.worker.node_name}")
 
     def _finish(self, attempt: _Attempt) -> None:
@@ -510,6 +520,8 @@ class Dispatcher:
 
     def _on_goal_response(self, attempt: _Attempt, future: Future) -> None:
         goal = future.result() if future.exception() is None else None
+        if goal is not None:
+            attempt.worker.answered = True
         if goal is None or not goal.accepted:
             if not attempt.given_up:
                 attempt.worker.blocked_until = time.monotonic() + REJECT_BACKOFF

@@ -1,10 +1,12 @@
 """The dispatcher in process: a job whose worker no longer knows its goal when the result is
 asked for is sent again, first without counting a failure, and a worker that always
-forgets does not keep the job going round."""
+forgets does not keep the job going round; a new worker's unanswered first goal is sent
+again soon."""
 
 from __future__ import annotations
 
 import dataclasses
+import time
 
 import pytest
 from action_msgs.msg import GoalStatus
@@ -14,7 +16,13 @@ from ros_helpers import in_process_server
 from rot_interfaces.action import Evaluate
 from rot_interfaces.msg import WorkerStatus
 from rot_ros.ros.convert import DesignSpec
-from rot_ros.ros.dispatcher import FORGOTTEN_UNCOUNTED, Dispatcher, Job
+from rot_ros.ros.dispatcher import (
+    FIRST_RESPONSE_TIMEOUT,
+    FORGOTTEN_UNCOUNTED,
+    GOAL_RESPONSE_TIMEOUT,
+    Dispatcher,
+    Job,
+)
 from rot_ros.scenario.loader import load_scenario
 
 SCENARIO = "FORGET"  # scenario C under an id no other test's worker serves
@@ -82,3 +90,43 @@ def test_a_heartbeat_that_comes_after_the_dispatcher_closed_does_nothing(ros) ->
     dispatcher._on_status(WorkerStatus(node_name="/rot/late", action_name="/rot/late/evaluate",
                                        scenario=SCENARIO, state=WorkerStatus.STATE_IDLE))
     assert not dispatcher.workers
+
+
+def _drop_first_goal(server) -> list[int]:
+    """Make ``server`` leave its first goal request unanswered, as rmw does with a request
+    from a client the server has not discovered yet; return the count of requests."""
+    action = server._server  # the rclpy server inside (test only)
+    answer = action._execute_goal_request
+    received = [0]
+
+    async def dropping(request_header_and_message) -> None:
+        received[0] += 1
+        if received[0] > 1:
+            await answer(request_header_and_message)
+
+    action._execute_goal_request = dropping
+    return received
+
+
+def test_a_new_workers_unanswered_first_goal_is_sent_again_soon(ros) -> None:
+    scenario = dataclasses.replace(load_scenario("C"), id=SCENARIO)
+    with in_process_server(ros, "undiscovering", scenario, heartbeat_period=0.5) as server:
+        received = _drop_first_goal(server)
+        node = Node("dispatching_first", namespace="/rot/test", context=ros.context)
+        dispatcher = Dispatcher(node, max_attempts=3)
+        ros.executor.add_node(node)
+        try:
+            assert not dispatcher.wait_for_workers([SCENARIO], 20.0)
+            job = Job(DesignSpec("nominal", 0, "exomars", {}), SCENARIO, timeout=60.0)
+            started = time.monotonic()
+            dispatcher.submit([job])
+            result = dispatcher.wait_all([job.key], timeout=60.0)[job.key].result
+            elapsed = time.monotonic() - started
+            assert str(result.status) == "ok" and received[0] == 2
+            assert dispatcher.stats.retried == 1
+            # sent again after the short wait for a first answer, not the long one
+            assert FIRST_RESPONSE_TIMEOUT < elapsed < GOAL_RESPONSE_TIMEOUT
+        finally:
+            dispatcher.close()
+            ros.executor.remove_node(node)
+            node.destroy_node()
