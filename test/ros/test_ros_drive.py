@@ -85,11 +85,21 @@ def drive(ros, processes, driven, linear: float, angular: float, duration: float
     teleop(processes, linear, angular, duration)
     stopped = time_seconds(odometry[-1][1].header.stamp)
     wall = time.monotonic()
-    # 1.5 s of wall clock and 2 s of simulated time after the last command: the brake comes
-    # 0.5 s after it; a stall of the sim node or of this process delays both clocks alike
-    ros.wait_for(lambda: (time.monotonic() - wall > 1.5
-                          and time_seconds(odometry[-1][1].header.stamp) - stopped > 2.0)
-                 or process.returncode is not None, 30.0, "2 s of odometry after the commands")
+
+    def braked() -> bool:
+        # 1.5 s of wall clock and 2 s of simulated time after the last command (the brake
+        # comes 0.5 s after it), and the last odometry at rest: under load this process may
+        # read the odometry late, and the last message read when the teleop ended is older
+        # than the last command
+        last = odometry[-1][1]
+        return (time.monotonic() - wall > 1.5
+                and time_seconds(last.header.stamp) - stopped > 2.0
+                and abs(last.twist.twist.linear.x) < 0.03
+                and abs(last.twist.twist.angular.z) < 0.05)
+
+    # without the watchdog the rover would keep the last command for ever
+    ros.wait_for(lambda: braked() or process.returncode is not None, 30.0,
+                 "the rover to brake after the commands stopped")
     assert process.returncode is None, log_text(process.log_path)
     return before, [message for _, message in odometry[count:]]
 
@@ -135,7 +145,12 @@ def test_forward_command_moves_the_odometry_forward(ros, processes, driven) -> N
 def test_brakes_when_commands_stop(ros, processes, driven) -> None:
     _, run = drive(ros, processes, driven, 0.2, 0.0, duration=1.0)
     assert max(m.twist.twist.linear.x for m in run) > 0.1
-    assert abs(run[-1].twist.twist.linear.x) < 0.03
+    # the brake stops the rover at once: from its last sample at speed to rest in a few
+    # samples of simulated time (the sample period is 0.05 s)
+    moving = max(time_seconds(m.header.stamp) for m in run if m.twist.twist.linear.x > 0.1)
+    at_rest = min(time_seconds(m.header.stamp) for m in run
+                  if time_seconds(m.header.stamp) > moving and abs(m.twist.twist.linear.x) < 0.03)
+    assert at_rest - moving < 0.5
 
 
 def test_positive_yaw_rate_turns_left(ros, processes, driven) -> None:
