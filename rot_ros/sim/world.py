@@ -23,6 +23,7 @@ import math
 import os
 import tempfile
 import threading
+from collections.abc import Iterator
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -47,11 +48,14 @@ _idle_lock = threading.Lock()
 _worlds_served: dict[int, int] = {}
 
 
-def check_display() -> None:
-    """Make sure a PyBullet window can open: an X display that accepts a connection.
+@contextlib.contextmanager
+def display_connection() -> Iterator[None]:
+    """Hold a connection to the X display meanwhile: a PyBullet window can open.
 
-    PyBullet's GUI ends the whole process when it cannot reach the X server, so this is
-    checked first, with libX11 itself.
+    PyBullet's GUI ends the whole process when it cannot reach the X server, so the display
+    is tried first, with libX11 itself. The connection is held while the window opens: an X
+    server resets when its last client leaves, and refuses connections meanwhile (a window
+    opened just after a check failed so about once in twelve runs on a fresh Xvfb).
 
     Raises:
         ConfigError: No ``DISPLAY``, no libX11, or the display refuses the connection.
@@ -66,11 +70,24 @@ def check_display() -> None:
     x11 = ctypes.cdll.LoadLibrary(library)
     x11.XOpenDisplay.restype = ctypes.c_void_p
     x11.XOpenDisplay.argtypes = [ctypes.c_char_p]
+    x11.XCloseDisplay.argtypes = [ctypes.c_void_p]
     connection = x11.XOpenDisplay(display.encode())
     if not connection:
         raise ConfigError(f"--gui cannot open the display {display!r}")
-    x11.XCloseDisplay.argtypes = [ctypes.c_void_p]
-    x11.XCloseDisplay(connection)
+    try:
+        yield
+    finally:
+        x11.XCloseDisplay(connection)
+
+
+def check_display() -> None:
+    """Make sure a PyBullet window can open (see :func:`display_connection`).
+
+    Raises:
+        ConfigError: No ``DISPLAY``, no libX11, or the display refuses the connection.
+    """
+    with display_connection():
+        pass
 
 
 def physics_urdf(robot: Robot, *, visuals: bool) -> str:
@@ -85,13 +102,13 @@ def physics_urdf(robot: Robot, *, visuals: bool) -> str:
 def _take_client(gui: bool) -> BulletClient:
     """An emptied DIRECT client of an earlier world, or a new client."""
     if gui:
-        check_display()
-    else:
-        with _idle_lock:
-            if _idle_clients:
-                return _idle_clients.pop()
+        with display_connection(), quiet():
+            return BulletClient(connection_mode=pybullet.GUI)
+    with _idle_lock:
+        if _idle_clients:
+            return _idle_clients.pop()
     with quiet():
-        return BulletClient(connection_mode=pybullet.GUI if gui else pybullet.DIRECT)
+        return BulletClient(connection_mode=pybullet.DIRECT)
 
 
 @dataclass

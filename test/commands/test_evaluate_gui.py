@@ -41,15 +41,44 @@ def test_gui_with_an_unreachable_display_is_a_one_line_error() -> None:
     assert result.stderr.strip() == "rot evaluate: error: --gui cannot open the display ':97'"
 
 
-@pytest.mark.skipif(shutil.which("xvfb-run") is None,
-                    reason="xvfb-run missing (tools/install_test_tools.sh installs it)")
-def test_gui_run_on_a_virtual_display_gives_the_direct_mode_result(tmp_path: Path) -> None:
+@pytest.fixture
+def virtual_display():
+    """An Xvfb server of this test's own; its display name (``:N``).
+
+    Started here rather than by ``xvfb-run``, so that the command's own exit code and
+    output are what the test sees (in a CI run where the window failed to open, xvfb-run
+    exited 5, "problem while cleaning up temporary directory", hiding them).
+    """
+    read_end, write_end = os.pipe()
+    server = subprocess.Popen(
+        ["Xvfb", "-displayfd", str(write_end), "-screen", "0", "800x600x24", "-nolisten", "tcp"],
+        pass_fds=(write_end,), stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
+    os.close(write_end)
+    try:
+        # Xvfb writes the display number it took once it accepts connections
+        with os.fdopen(read_end) as ready:
+            number = ready.readline().strip()
+        assert number.isdigit(), server.stderr.read().decode(errors="replace") if (
+            server.poll() is not None) else "Xvfb gave no display number"
+        yield f":{number}"
+    finally:
+        server.terminate()
+        try:
+            server.wait(timeout=10)
+        except subprocess.TimeoutExpired:
+            server.kill()
+            server.wait()
+
+
+@pytest.mark.skipif(shutil.which("Xvfb") is None,
+                    reason="Xvfb missing (tools/install_test_tools.sh installs it)")
+def test_gui_run_on_a_virtual_display_gives_the_direct_mode_result(tmp_path: Path,
+                                                                   virtual_display) -> None:
     scenario = tmp_path / "short.yaml"
     scenario.write_text(yaml.safe_dump(SHORT_DRIVE))
     args = ["--scenario", str(scenario), "--json"]
     direct = rot_evaluate(args, dict(os.environ))
-    shown = rot_evaluate([*args, "--gui"], dict(os.environ),
-                         prefix=["xvfb-run", "-a", "-s", "-screen 0 800x600x24"])
+    shown = rot_evaluate([*args, "--gui"], {**os.environ, "DISPLAY": virtual_display})
     assert direct.returncode == 0, direct.stderr
     assert shown.returncode == 0, shown.stderr
     direct_result = json.loads(direct.stdout)["scenarios"]["SHORT"]
