@@ -114,7 +114,6 @@ class Worker:
         wait_for_idle_after: A given-up job may still run on it: wait for a heartbeat that
             says idle, received after this instant (monotonic) [s].
         gone: Declared gone (its jobs went elsewhere); a new heartbeat brings it back.
-        answered: It has answered a goal (so it has discovered this client).
     """
 
     action_name: str
@@ -128,7 +127,6 @@ class Worker:
     blocked_until: float = 0.0
     wait_for_idle_after: float | None = None
     gone: bool = False
-    answered: bool = False
 
 
 @dataclass(eq=False)  # compared and hashed by identity: a set holds the running ones
@@ -211,6 +209,9 @@ class Dispatcher:
         self._events: deque[tuple[str, _Attempt, Future]] = deque()
         self._closed = False
         self._leader = share_with
+        # action names of the workers that answered a goal of the (shared) action clients,
+        # whose servers have therefore discovered them
+        self._answered: set[str] = set() if share_with is None else share_with._answered
         self._followers: list[Dispatcher] = []
         if share_with is None:
             self._group = MutuallyExclusiveCallbackGroup()
@@ -413,11 +414,14 @@ class Dispatcher:
                 self._give_up(attempt, f"no result within {attempt.allowance:g} s on "
                                        f"{attempt.worker.node_name}", status=Status.TIMEOUT)
             elif attempt.goal is None and now - attempt.started > (
-                    limit := GOAL_RESPONSE_TIMEOUT if attempt.worker.answered
+                    limit := GOAL_RESPONSE_TIMEOUT
+                    if attempt.worker.action_name in self._answered
                     else FIRST_RESPONSE_TIMEOUT):
                 # the request or its answer was lost (a service just discovered, a flood):
-                # try again; should the goal run after all, its result still counts first
+                # try again; should the goal run after all, its result still counts first.
+                # A lost answer leaves the goal running: wait for the worker to be idle
                 attempt.worker.blocked_until = now + REJECT_BACKOFF
+                attempt.worker.wait_for_idle_after = now
                 self._give_up(attempt, f"no answer to the goal within {limit:g} s from "
                                        f"{attempt.worker.node_name}")
 
@@ -521,7 +525,7 @@ class Dispatcher:
     def _on_goal_response(self, attempt: _Attempt, future: Future) -> None:
         goal = future.result() if future.exception() is None else None
         if goal is not None:
-            attempt.worker.answered = True
+            self._answered.add(attempt.worker.action_name)
         if goal is None or not goal.accepted:
             if not attempt.given_up:
                 attempt.worker.blocked_until = time.monotonic() + REJECT_BACKOFF

@@ -126,6 +126,11 @@ def test_a_new_workers_unanswered_first_goal_is_sent_again_soon(ros) -> None:
             assert dispatcher.stats.retried == 1
             # sent again after the short wait for a first answer, not the long one
             assert FIRST_RESPONSE_TIMEOUT < elapsed < GOAL_RESPONSE_TIMEOUT
+            # a dispatcher sharing the action clients knows that the worker answered them
+            # (the optimizer's replays go through one, after the study's goals)
+            follower = Dispatcher(node, share_with=dispatcher)
+            assert server.action_name in follower._answered
+            follower.close()
         finally:
             dispatcher.close()
             ros.executor.remove_node(node)
