@@ -17,6 +17,7 @@ import yaml
 from rclpy.action import ActionClient
 from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
 from rclpy.context import Context
+from rclpy.exceptions import InvalidHandle
 from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor
 from rclpy.node import Node
 from rclpy.task import Future
@@ -97,8 +98,16 @@ class RosHarness:
         return self.wait_future(future, timeout, what or "the cancel response")
 
     def _spin(self) -> None:
-        with contextlib.suppress(ExternalShutdownException):
-            self.executor.spin()
+        while True:
+            try:
+                self.executor.spin()
+                return
+            except ExternalShutdownException:
+                return
+            except InvalidHandle:
+                # a test destroyed a node of this executor (remove_node does not wait)
+                # while this thread was making the wait set of its entities: make another
+                continue
 
     wait_for = staticmethod(wait_for)
 
