@@ -63,7 +63,10 @@ class DriveController:
         self._closed = False
         self.run = self._start()
         group = MutuallyExclusiveCallbackGroup()  # physics and commands never interleave
-        node.create_subscription(Twist, "cmd_vel", self._on_cmd_vel, qos.telemetry(),
+        # only the latest command counts: the physics ticks and the commands take turns,
+        # one command per turn, so when the machine cannot keep up a queue of ten made the
+        # rover follow commands seconds old, and drive on for as long after they stopped
+        node.create_subscription(Twist, "cmd_vel", self._on_cmd_vel, qos.telemetry(1),
                                  callback_group=group)
         node.create_service(Trigger, "reset", self._on_reset, callback_group=group)
         sample_period = scenario.sim.time_step * scenario.sim.sample_every
