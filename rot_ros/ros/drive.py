@@ -61,17 +61,21 @@ class DriveController:
         self._timeout = CommandTimeout(cmd_vel_timeout)
         self._lock = threading.Lock()  # close() comes from another thread than the physics
         self._closed = False
+        self._command_lock = threading.Lock()  # commands come on another executor thread
+        self._pending: tuple[float, float] | None = None
         self.run = self._start()
-        group = MutuallyExclusiveCallbackGroup()  # physics and commands never interleave
-        # only the latest command counts: the physics ticks and the commands take turns,
-        # one command per turn, so when the machine cannot keep up a queue of ten made the
-        # rover follow commands seconds old, and drive on for as long after they stopped
-        node.create_subscription(Twist, "cmd_vel", self._on_cmd_vel, qos.telemetry(1),
-                                 callback_group=group)
-        node.create_service(Trigger, "reset", self._on_reset, callback_group=group)
+        physics = MutuallyExclusiveCallbackGroup()  # ticks and resets never interleave
+        node.create_service(Trigger, "reset", self._on_reset, callback_group=physics)
         sample_period = scenario.sim.time_step * scenario.sim.sample_every
         period = min(max(sample_period / real_time_factor, 0.005), 0.1)
-        self._timer = node.create_timer(period, self._tick, callback_group=group)
+        self._timer = node.create_timer(period, self._tick, callback_group=physics)
+        # commands are read on their own group the moment they come, and the physics takes
+        # the latest between two steps: sharing the physics' group, they waited for a turn,
+        # and a tick that could not keep up was always ready before them (rclpy serves
+        # timers first), so under load commands were read seconds late and the rover drove
+        # on as long after they stopped; only the latest command counts
+        node.create_subscription(Twist, "cmd_vel", self._on_cmd_vel, qos.telemetry(1),
+                                 callback_group=MutuallyExclusiveCallbackGroup())
 
     def _start(self) -> LiveRun:
         run = LiveRun(self.scenario, self.model, self.components)
@@ -104,12 +108,17 @@ class DriveController:
         if not (math.isfinite(linear) and math.isfinite(angular)):
             self.node.get_logger().warning(f"ignoring non-finite cmd_vel ({linear}, {angular})")
             return
-        with self._lock:
-            if self._closed:
-                return
-            self.command = (linear, angular)
+        with self._command_lock:
+            self._pending = (linear, angular)
             self._timeout.command(time.monotonic())
-            self.run.command(linear, angular)
+
+    def _take_command(self) -> None:
+        """Give the rover the latest command, if one came since the last."""
+        with self._command_lock:
+            command, self._pending = self._pending, None
+        if command is not None:
+            self.command = command
+            self.run.command(*command)
 
     def _tick(self) -> None:
         with self._lock:
@@ -118,13 +127,17 @@ class DriveController:
 
     def _advance(self) -> None:
         now = time.monotonic()
-        if self._timeout.expired(now):
+        with self._command_lock:
+            expired = self._timeout.expired(now)
+        if expired:
             self.command = (0.0, 0.0)
             self.run.command(0.0, 0.0)
         target = (now - self._wall_origin) * self.real_time_factor
         run = self.run
         try:
             while run.time < target and time.monotonic() - now < MAX_TICK_WALL:
+                if self._pending is not None:
+                    self._take_command()
                 sample = run.step()
                 if sample is not None:
                     self.telemetry.observe(sample, run.grid, run.world.relief)
