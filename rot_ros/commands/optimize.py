@@ -350,12 +350,15 @@ class GraphSupervisor:
         monitor = None
         try:
             with interrupt_as_exception():
+                # the monitor first: the sim nodes' first announcements then find it (made
+                # after them, it waited for their periodic ones and could miss a node that
+                # hung early, which it then never heard and so could not tell hung)
+                monitor = RunMonitor(self.study, self.domain, network=self.network)
                 for name in self.sim_commands:
                     self._start_sim(name)
                 if self.recorder_command is not None:
                     self.group.start("recorder", self.recorder_command)
                 optimizer = self.group.start("optimizer", self.optimizer_command)
-                monitor = RunMonitor(self.study, self.domain, network=self.network)
                 self._watch(optimizer, monitor, quiet=quiet)
                 return 0
         except KeyboardInterrupt:
@@ -452,7 +455,7 @@ class GraphSupervisor:
             if process.returncode is not None:
                 continue
             started = self.started[name]
-            heard = monitor.last_heartbeat(self.sim_nodes[name])
+            heard = monitor.last_heard(self.sim_nodes[name])
             if heard is None or heard < started:
                 since, allowed = started, max(STARTUP_TIMEOUT, self.hang_timeout)
             else:

@@ -4,8 +4,9 @@ A :class:`RunMonitor` is a small node in its own context (its own domain id) tha
 subscribes to the optimizer's transient-local topics and keeps a :class:`Progress`:
 results counted, the last generation summarised, and the best aggregated objective
 (weighted sum of squared nominal-normalised objectives, as the optimizer scores it) among
-the designs whose every scenario ended ``ok``. It also notes when each sim node's
-heartbeat last arrived, so that ``rot optimize`` can tell a hung worker from a busy one.
+the designs whose every scenario ended ``ok``. It also notes when each sim node was last
+heard of (a heartbeat, or a result it produced), so that ``rot optimize`` can tell a hung
+worker from a busy one.
 """
 
 from __future__ import annotations
@@ -99,8 +100,9 @@ class RunMonitor:
         with self._lock:
             return Progress(**vars(self.progress))
 
-    def last_heartbeat(self, node_name: str) -> float | None:
-        """When (``time.monotonic()``) a heartbeat of a sim node last arrived, or None.
+    def last_heard(self, node_name: str) -> float | None:
+        """When (``time.monotonic()``) a sim node's heartbeat or one of its results last
+        arrived, or None.
 
         Args:
             node_name: Fully qualified node name, e.g. ``/rot/sim/C/w0/sim_node``.
@@ -115,6 +117,10 @@ class RunMonitor:
     def _on_result(self, msg: ResultMsg) -> None:
         key = (msg.design_id, msg.scenario)
         with self._lock:
+            # the results come through the optimizer, which this node matches early: a
+            # worker that hung before its own heartbeats were matched is known by them
+            if msg.worker:
+                self._heard[msg.worker] = time.monotonic()
             if key in self._seen:
                 return
             self._seen.add(key)
