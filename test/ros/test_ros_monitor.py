@@ -1,0 +1,54 @@
+"""RunMonitor: what ``rot optimize`` hears of the graph (results, heartbeats, progress)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+from ros_helpers import wait_for, write_study
+
+from rot_interfaces.msg import EvaluationResult, WorkerStatus
+from rot_ros.optimize import load_study
+from rot_ros.ros import names, qos
+from rot_ros.ros.monitor import RunMonitor
+
+WORKER = "/rot/sim/C/w0/sim_node"
+
+
+@pytest.fixture
+def monitor(tmp_path: Path, domain_id: int):
+    study = load_study(write_study(tmp_path / "study.yaml", ["C"]))
+    run_monitor = RunMonitor(study, domain_id)
+    try:
+        yield run_monitor
+    finally:
+        run_monitor.close()
+
+
+def _publish_until(ros, publisher, message, heard) -> None:
+    """Publish until the monitor has it (its subscription matches some time after it starts)."""
+    wait_for(lambda: heard() or publisher.publish(message), 20.0, "the monitor to hear it")
+
+
+def test_a_worker_is_heard_by_its_heartbeat(ros, monitor) -> None:
+    publisher = ros.node.create_publisher(WorkerStatus, names.WORKERS_TOPIC, qos.latched())
+    try:
+        assert monitor.last_heard(WORKER) is None
+        _publish_until(ros, publisher, WorkerStatus(node_name=WORKER, scenario="C",
+                                                    state=WorkerStatus.STATE_IDLE),
+                       lambda: monitor.last_heard(WORKER) is not None)
+    finally:
+        ros.node.destroy_publisher(publisher)
+
+
+def test_a_worker_is_heard_by_a_result_it_produced(ros, monitor) -> None:
+    # its heartbeats may not be matched yet when it hangs: the optimizer's result shows it
+    publisher = ros.node.create_publisher(EvaluationResult, names.RESULTS_TOPIC, qos.log())
+    try:
+        _publish_until(ros, publisher, EvaluationResult(
+            design_id="nominal", scenario="C", worker=WORKER,
+            status=EvaluationResult.STATUS_OK), lambda: monitor.last_heard(WORKER) is not None)
+        assert monitor.snapshot().evaluations == 1  # counted once, however often it came
+        assert monitor.last_heard("/rot/sim/D/w0/sim_node") is None
+    finally:
+        ros.node.destroy_publisher(publisher)
