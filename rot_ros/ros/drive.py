@@ -30,7 +30,8 @@ from rot_ros.sim.live import LiveRun
 from rot_ros.terrain import ComponentsDB
 
 MAX_LAG = 0.5
-"""Simulated time [s] the physics may fall behind its schedule before the schedule moves."""
+"""Wall-clock time [s] the physics may fall behind its schedule (that times the real-time
+factor in simulated time) before the schedule moves; it makes up a smaller lag."""
 MAX_TICK_WALL = 0.25
 """Longest wall-clock time [s] of physics one timer tick may run."""
 

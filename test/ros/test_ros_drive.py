@@ -15,10 +15,12 @@ from std_srvs.srv import Trigger
 
 from rot_ros.ros import names, qos
 from rot_ros.ros.convert import time_seconds
+from rot_ros.ros.drive import MAX_LAG
 from rot_ros.ros.processes import node_command
 
 SCENARIO = "F"  # a flat rigid plane (gravity stays vertical in drive mode)
 REAL_TIME_FACTOR = 2.0
+CMD_VEL_TIMEOUT = 0.5
 NAMESPACE = names.sim_namespace(SCENARIO, 0)
 
 TELEOP = """
@@ -52,7 +54,7 @@ def driven(processes, ros):
     """A drive-mode sim node and the odometry it publishes."""
     process = processes.start("drive_F", node_command("rot_ros.sim_node", {
         "scenario": SCENARIO, "mode": "drive", "real_time_factor": REAL_TIME_FACTOR,
-        "telemetry_rate_hz": 20.0, "cmd_vel_timeout_s": 0.5}))
+        "telemetry_rate_hz": 20.0, "cmd_vel_timeout_s": CMD_VEL_TIMEOUT}))
     odometry: list[tuple[float, Odometry]] = []
     subscription = ros.node.create_subscription(
         Odometry, f"{NAMESPACE}/odom", lambda m: odometry.append((time.monotonic(), m)),
@@ -129,9 +131,12 @@ def test_standing_still_without_commands(driven) -> None:
 def test_forward_command_moves_the_odometry_forward(ros, processes, driven) -> None:
     before, run = drive(ros, processes, driven, 0.2, 0.0)
     start, end = before.pose.pose.position, run[-1].pose.pose.position
-    # 2 s of commands at twice real time and 1 s until the watchdog brakes: 4-5 s at
-    # 0.2 m/s, 0.8-1 m, less what the drive node missed while it matched the teleop
-    assert 0.3 < end.x - start.x < 1.1
+    # 2 s of commands at twice real time and 0.5 s until the watchdog brakes: 4-5 s at
+    # 0.2 m/s, 0.8-1 m, less what the drive node missed while it matched the teleop; and
+    # the physics may be up to MAX_LAG of wall clock behind its schedule when the commands
+    # come (a loaded machine), which it makes up with them: 1 s more, 0.2 m
+    longest = 0.2 * REAL_TIME_FACTOR * (2.0 + CMD_VEL_TIMEOUT + MAX_LAG)
+    assert 0.3 < end.x - start.x < longest + 0.1
     assert abs(end.y - start.y) < 0.1
     # the body-frame speed follows the command, and the position agrees with it
     moving = [m.twist.twist.linear.x for m in run if m.twist.twist.linear.x > 0.1]
