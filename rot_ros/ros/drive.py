@@ -118,8 +118,11 @@ class DriveController:
         with self._command_lock:
             command, self._pending = self._pending, None
         if command is not None:
-            self.command = command
-            self.run.command(*command)
+            self._apply(command)
+
+    def _apply(self, command: tuple[float, float]) -> None:
+        self.command = command
+        self.run.command(*command)
 
     def _tick(self) -> None:
         with self._lock:
@@ -131,8 +134,7 @@ class DriveController:
         with self._command_lock:
             expired = self._timeout.expired(now)
         if expired:
-            self.command = (0.0, 0.0)
-            self.run.command(0.0, 0.0)
+            self._apply((0.0, 0.0))
         target = (now - self._wall_origin) * self.real_time_factor
         run = self.run
         try:

@@ -21,6 +21,7 @@ from rot_ros.ros.processes import node_command
 SCENARIO = "F"  # a flat rigid plane (gravity stays vertical in drive mode)
 REAL_TIME_FACTOR = 2.0
 CMD_VEL_TIMEOUT = 0.5
+COMMANDS_S = 2.0  # how long a drive sends commands
 NAMESPACE = names.sim_namespace(SCENARIO, 0)
 
 TELEOP = """
@@ -74,7 +75,7 @@ def teleop(processes, linear: float, angular: float, duration: float):
     assert sender.popen.wait(timeout=duration + 30.0) == 0, log_text(sender.log_path)
 
 
-def drive(ros, processes, driven, linear: float, angular: float, duration: float = 2.0
+def drive(ros, processes, driven, linear: float, angular: float, duration: float = COMMANDS_S
           ) -> tuple[Odometry, list[Odometry]]:
     """Send commands from another process, then wait until the watchdog has braked.
 
@@ -135,7 +136,7 @@ def test_forward_command_moves_the_odometry_forward(ros, processes, driven) -> N
     # 0.2 m/s, 0.8-1 m, less what the drive node missed while it matched the teleop; and
     # the physics may be up to MAX_LAG of wall clock behind its schedule when the commands
     # come (a loaded machine), which it makes up with them: 1 s more, 0.2 m
-    longest = 0.2 * REAL_TIME_FACTOR * (2.0 + CMD_VEL_TIMEOUT + MAX_LAG)
+    longest = 0.2 * REAL_TIME_FACTOR * (COMMANDS_S + CMD_VEL_TIMEOUT + MAX_LAG)
     assert 0.3 < end.x - start.x < longest + 0.1
     assert abs(end.y - start.y) < 0.1
     # the body-frame speed follows the command, and the position agrees with it

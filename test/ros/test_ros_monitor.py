@@ -25,7 +25,7 @@ def monitor(tmp_path: Path, domain_id: int):
         run_monitor.close()
 
 
-def _publish_until(ros, publisher, message, heard) -> None:
+def _publish_until(publisher, message, heard) -> None:
     """Publish until the monitor has it (its subscription matches some time after it starts)."""
     wait_for(lambda: heard() or publisher.publish(message), 20.0, "the monitor to hear it")
 
@@ -34,8 +34,8 @@ def test_a_worker_is_heard_by_its_heartbeat(ros, monitor) -> None:
     publisher = ros.node.create_publisher(WorkerStatus, names.WORKERS_TOPIC, qos.latched())
     try:
         assert monitor.last_heard(WORKER) is None
-        _publish_until(ros, publisher, WorkerStatus(node_name=WORKER, scenario="C",
-                                                    state=WorkerStatus.STATE_IDLE),
+        _publish_until(publisher, WorkerStatus(node_name=WORKER, scenario="C",
+                                               state=WorkerStatus.STATE_IDLE),
                        lambda: monitor.last_heard(WORKER) is not None)
     finally:
         ros.node.destroy_publisher(publisher)
@@ -45,7 +45,7 @@ def test_a_worker_is_heard_by_a_result_it_produced(ros, monitor) -> None:
     # its heartbeats may not be matched yet when it hangs: the optimizer's result shows it
     publisher = ros.node.create_publisher(EvaluationResult, names.RESULTS_TOPIC, qos.log())
     try:
-        _publish_until(ros, publisher, EvaluationResult(
+        _publish_until(publisher, EvaluationResult(
             design_id="nominal", scenario="C", worker=WORKER,
             status=EvaluationResult.STATUS_OK), lambda: monitor.last_heard(WORKER) is not None)
         assert monitor.snapshot().evaluations == 1  # counted once, however often it came
