@@ -12,6 +12,7 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/TelemetryBatch.msg"
   "msg/WorkerStatus.msg"
   "action/Evaluate.action"
+  "action/EvaluateBatch.action"
   DEPENDENCIES builtin_interfaces
 )
 

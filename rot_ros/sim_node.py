@@ -4,9 +4,10 @@ Run with ``ros2 run rot_ros sim_node --ros-args -p scenario:=C -p worker:=0`` (o
 ``python -m rot_ros.sim_node --ros-args ...``). The node lives in the namespace
 ``/rot/sim/<scenario>/w<worker>``:
 
-- ``mode:=evaluate`` (default): serves the ``evaluate`` action
-  (:class:`rot_interfaces.action.Evaluate`), one goal at a time, and announces itself on
-  ``/rot/workers`` (see :mod:`rot_ros.ros.evaluation_server`);
+- ``mode:=evaluate`` (default): serves the ``evaluate`` and ``evaluate_batch`` actions
+  (:class:`rot_interfaces.action.Evaluate`, :class:`rot_interfaces.action.EvaluateBatch`),
+  one goal at a time, and announces itself on ``/rot/workers`` (see
+  :mod:`rot_ros.ros.evaluation_server`);
 - ``mode:=drive``: loads one design (``rover``, ``parameter_names``/``parameter_values``,
   nominal by default) into the scenario and runs it continuously, driven by ``cmd_vel``
   (see :mod:`rot_ros.ros.drive`).

@@ -5,9 +5,11 @@ string STATE_BUSY=busy
 string STATE_STOPPING=stopping
 
 builtin_interfaces/Time stamp
-# Fully qualified node name and the name of its Evaluate action server.
+# Fully qualified node name and the names of its Evaluate and EvaluateBatch action servers
+# (batch_action_name empty: the node serves single goals only).
 string node_name
 string action_name
+string batch_action_name
 string scenario
 uint32 worker
 string state

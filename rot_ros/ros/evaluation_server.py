@@ -1,12 +1,18 @@
-"""The Evaluate action server of a sim node, and its heartbeat.
+"""The Evaluate and EvaluateBatch action servers of a sim node, and its heartbeat.
 
-One goal runs at a time, and one more may wait its turn (accepted, it starts the moment
-the running one ends: the optimizer sends the next job in advance); a goal beyond those
-two is rejected, and the client sends it to another worker (or later). A goal is checked
-before it runs; a goal for another scenario, a malformed design, an unknown parameter or
-a NaN value ends with a result of status ``error`` and a message, and the server keeps
-serving. Cancelling a goal stops its simulation at the next sample (a waiting goal does
-not start).
+An Evaluate goal is one design; an EvaluateBatch goal is several, simulated one after
+another, whose results also come as feedback while it runs (at most every
+:data:`FEEDBACK_PERIOD`): the optimizer sends a generation's jobs in batches, so that a
+round trip of the action protocol (about 12-16 ms of two processes' CPU here) is paid once
+for several evaluations. Goals of both actions share one queue: one goal runs at a time,
+and one more may wait its turn (accepted, it starts the moment the running one ends: the
+optimizer sends the next job in advance); a goal beyond those two is rejected, and the
+client sends it to another worker (or later). A design is checked before it runs; a goal
+for another scenario, a malformed design, an unknown parameter or a NaN value gives a
+result of status ``error`` and a message, and the server keeps serving. Cancelling a goal
+stops its simulation at the next sample (a waiting goal does not start, a batch's
+remaining designs neither); a batch that fails on a design (an internal error) is aborted
+with the results of the designs before it.
 
 The heartbeat (:class:`rot_interfaces.msg.WorkerStatus` on :data:`~rot_ros.ros.names.
 WORKERS_TOPIC`, latched) is published at start, on every change of state (not for every
@@ -45,8 +51,9 @@ from rclpy.callback_groups import MutuallyExclusiveCallbackGroup, ReentrantCallb
 from rclpy.duration import Duration
 from rclpy.node import Node
 
-from rot_interfaces.action import Evaluate
+from rot_interfaces.action import Evaluate, EvaluateBatch
 from rot_interfaces.msg import Design, WorkerStatus
+from rot_interfaces.msg import EvaluationResult as ResultMsg
 from rot_ros.errors import RotError
 from rot_ros.ros import names, qos
 from rot_ros.ros.convert import DesignSpec, design_from_msg, result_to_msg
@@ -117,7 +124,9 @@ class EvaluationServer:
         self.evaluator = evaluator
         self.retained = retained if retained is not None else RetainedRuns(0)
         self.replayed = 0  # telemetry goals served from a kept run
-        self.action_name = f"{node.get_namespace().rstrip('/')}/evaluate"
+        namespace = node.get_namespace().rstrip("/")
+        self.action_name = f"{namespace}/{names.EVALUATE_ACTION}"
+        self.batch_action_name = f"{namespace}/{names.EVALUATE_BATCH_ACTION}"
         self._lock = threading.Lock()
         self._held = 0  # goals accepted and not finished
         self._running = False
@@ -134,12 +143,14 @@ class EvaluationServer:
         self._announced = ""  # state of the last heartbeat
         self._status = qos.create_publisher(node, WorkerStatus, names.WORKERS_TOPIC,
                                            qos.latched())
-        self._server = ActionServer(
-            node, Evaluate, "evaluate", execute_callback=self._execute,
-            goal_callback=self._on_goal, handle_accepted_callback=self._on_accepted,
-            cancel_callback=self._on_cancel,
-            callback_group=ReentrantCallbackGroup(), result_timeout=RESULT_KEPT_S,
-            goal_service_qos_profile=qos.requests(GOAL_REQUESTS_KEPT))
+        serving = {"goal_callback": self._on_goal, "handle_accepted_callback": self._on_accepted,
+                   "cancel_callback": self._on_cancel, "callback_group": ReentrantCallbackGroup(),
+                   "result_timeout": RESULT_KEPT_S,
+                   "goal_service_qos_profile": qos.requests(GOAL_REQUESTS_KEPT)}
+        self._server = ActionServer(node, Evaluate, names.EVALUATE_ACTION,
+                                    execute_callback=self._execute, **serving)
+        self._batch_server = ActionServer(node, EvaluateBatch, names.EVALUATE_BATCH_ACTION,
+                                          execute_callback=self._execute_batch, **serving)
         self._timer = node.create_timer(heartbeat_period, self._beat,
                                         callback_group=MutuallyExclusiveCallbackGroup())
         self.publish_status()
@@ -177,11 +188,12 @@ class EvaluationServer:
         self._status.publish(WorkerStatus(
             stamp=self.node.get_clock().now().to_msg(),
             node_name=self.node.get_fully_qualified_name(), action_name=self.action_name,
+            batch_action_name=self.batch_action_name,
             scenario=self.scenario.id, worker=self.worker, state=self.state,
             evaluations=self.evaluations))
 
     # -- goals -------------------------------------------------------------------------------
-    def _on_goal(self, request: Evaluate.Goal) -> GoalResponse:
+    def _on_goal(self, request: Evaluate.Goal | EvaluateBatch.Goal) -> GoalResponse:
         with self._lock:
             if self._held >= GOALS_HELD or self._stopping.is_set():
                 return GoalResponse.REJECT
@@ -210,24 +222,76 @@ class EvaluationServer:
             self.publish_status()
 
     def _execute(self, goal_handle: ServerGoalHandle) -> Evaluate.Result:
+        self._begin()
+        request = goal_handle.request
+
+        def progress(sim_time: float, fraction: float) -> None:
+            goal_handle.publish_feedback(Evaluate.Feedback(sim_time=sim_time, progress=fraction))
+
+        if goal_handle.is_cancel_requested:  # cancelled while it waited its turn
+            result, failed = self._cancelled(), False
+        else:
+            result, failed = self._guarded(request.design.id, lambda: self._evaluate(
+                request.design, request.scenario, lambda: goal_handle.is_cancel_requested,
+                telemetry=request.telemetry, progress=progress))
+        self._conclude(goal_handle, interrupted=_interrupted(result), failed=failed,
+                       evaluations=1)
+        return Evaluate.Result(result=result_to_msg(
+            result, request.design.id, self.node.get_fully_qualified_name()))
+
+    def _execute_batch(self, goal_handle: ServerGoalHandle) -> EvaluateBatch.Result:
+        """The goal's designs one after another; their results as feedback while it runs."""
+        self._begin()
+        request = goal_handle.request
+        done: list[ResultMsg] = []
+        unsent: list[ResultMsg] = []
+        last_feedback = time.monotonic()
+        interrupted = failed = False
+        for design in request.designs:
+            if goal_handle.is_cancel_requested or self._stopping.is_set():
+                interrupted = True
+                break
+            result, failed = self._guarded(design.id, lambda design=design: self._evaluate(
+                design, request.scenario, lambda: goal_handle.is_cancel_requested))
+            interrupted = _interrupted(result)
+            if interrupted or failed:  # the client sends this design and the rest again
+                break
+            done.append(result_to_msg(result, design.id, self.node.get_fully_qualified_name()))
+            unsent.append(done[-1])
+            now = time.monotonic()
+            if now - last_feedback >= FEEDBACK_PERIOD and len(done) < len(request.designs):
+                last_feedback = now
+                goal_handle.publish_feedback(EvaluateBatch.Feedback(results=unsent,
+                                                                    done=len(done)))
+                unsent = []
+        self._conclude(goal_handle, interrupted=interrupted, failed=failed,
+                       evaluations=len(done))
+        return EvaluateBatch.Result(results=done)
+
+    def _begin(self) -> None:
         self._progress = time.monotonic()
         self._announce_change()
-        design_id = goal_handle.request.design.id
-        failed = False
+
+    def _guarded(self, design_id: str, run: Callable[[], EvaluationResult]
+                 ) -> tuple[EvaluationResult, bool]:
+        """The result of ``run``, and whether it failed: a bug must not take the worker
+        down (the client tries the design again elsewhere)."""
         try:
-            if goal_handle.is_cancel_requested:  # cancelled while it waited its turn
-                result = EvaluationResult(scenario=self.scenario.id, status=Status.ERROR,
-                                          message=CANCELLED)
-            else:
-                result = self._evaluate(goal_handle)
-        except Exception as error:  # a bug must not take the worker down; retry elsewhere
+            return run(), False
+        except Exception as error:
             self.node.get_logger().error(
                 f"evaluation of {design_id!r} failed:\n{traceback.format_exc()}")
-            result = EvaluationResult(scenario=self.scenario.id, status=Status.ERROR,
-                                      message=f"internal error: {type(error).__name__}: "
-                                              f"{error}")
-            failed = True
-        interrupted = result.status is Status.ERROR and result.message == CANCELLED
+            return EvaluationResult(scenario=self.scenario.id, status=Status.ERROR,
+                                    message=f"internal error: {type(error).__name__}: "
+                                            f"{error}"), True
+
+    def _cancelled(self) -> EvaluationResult:
+        return EvaluationResult(scenario=self.scenario.id, status=Status.ERROR,
+                                message=CANCELLED)
+
+    def _conclude(self, goal_handle: ServerGoalHandle, *, interrupted: bool, failed: bool,
+                  evaluations: int) -> None:
+        """End a goal and start the one waiting its turn, if any."""
         if interrupted and goal_handle.is_cancel_requested:
             goal_handle.canceled()
         elif interrupted or failed:
@@ -235,7 +299,7 @@ class EvaluationServer:
         else:
             goal_handle.succeed()
         with self._lock:
-            self.evaluations += 1
+            self.evaluations += evaluations
             self._held -= 1
             if not self._held:
                 self._idle.set()
@@ -244,42 +308,51 @@ class EvaluationServer:
         self._announce_change()
         if following is not None:
             following.execute()
-        return Evaluate.Result(result=result_to_msg(
-            result, design_id, self.node.get_fully_qualified_name()))
 
-    def _evaluate(self, goal_handle: ServerGoalHandle) -> EvaluationResult:
-        request = goal_handle.request
-        if request.scenario != self.scenario.id:
+    def _evaluate(self, design_msg: Design, scenario: str, cancelled: Callable[[], bool], *,
+                  telemetry: bool = False,
+                  progress: Callable[[float, float], None] | None = None) -> EvaluationResult:
+        """Simulate one design of a goal (or replay its kept run).
+
+        Args:
+            design_msg: The design as the goal has it.
+            scenario: Scenario id the goal expects.
+            cancelled: Whether the goal was cancelled (polled at every sample).
+            telemetry: The goal asks for the run's telemetry.
+            progress: Receives (simulated time, fraction done) every
+                :data:`FEEDBACK_PERIOD` (None: nothing).
+        """
+        if scenario != self.scenario.id:
             return EvaluationResult(
-                scenario=request.scenario or self.scenario.id, status=Status.ERROR,
+                scenario=scenario or self.scenario.id, status=Status.ERROR,
                 message=f"this worker serves scenario {self.scenario.id!r}, not "
-                        f"{request.scenario!r}")
+                        f"{scenario!r}")
         try:
-            design = design_from_msg(request.design)
+            design = design_from_msg(design_msg)
         except RotError as error:
             return EvaluationResult(scenario=self.scenario.id, status=Status.ERROR,
                                     message=str(error))
         key = run_key(design.concept, design.parameters)
-        kept = self.retained.get(key) if request.telemetry else None
-        telemetry_of = self._telemetry_for(request, design)
-        observer = self._observer(goal_handle, telemetry_of)
+        kept = self.retained.get(key) if telemetry else None
+        telemetry_of = self._telemetry_for(telemetry, design_msg, design)
+        observer = self._observer(design_msg, progress, telemetry_of)
         self._progress = time.monotonic()  # waiting for a recorder is not a hang
 
         def should_stop() -> bool:  # polled at every sample
             self._progress = time.monotonic()
-            return goal_handle.is_cancel_requested or self._stopping.is_set()
+            return cancelled() or self._stopping.is_set()
 
         if kept is not None:
-            telemetry = telemetry_of[0] if telemetry_of is not None else None
-            batched = telemetry is not None and telemetry.start_batch()
+            publisher = telemetry_of[0] if telemetry_of is not None else None
+            batched = publisher is not None and publisher.start_batch()
             self.node.get_logger().info(
-                f"{request.design.id}: publishing the kept run (not simulated again)"
+                f"{design_msg.id}: publishing the kept run (not simulated again)"
                 + (" to the recorder in one batch" if batched else ""))
             try:
                 return self._replay(kept, observer, should_stop)
             finally:
                 if batched:
-                    telemetry.send_batch()
+                    publisher.send_batch()
         samples: list[Sample] = []
         if self.retained.enabled:
             forward = observer
@@ -302,17 +375,16 @@ class EvaluationServer:
         for sample in kept.samples():
             observer(sample)
             if should_stop():
-                return EvaluationResult(scenario=self.scenario.id, status=Status.ERROR,
-                                        message=CANCELLED)
+                return self._cancelled()
         self.replayed += 1
         return dataclasses.replace(kept.result, wall_time_s=time.perf_counter() - started)
 
-    def _telemetry_for(self, request: Evaluate.Goal, design: DesignSpec
+    def _telemetry_for(self, requested: bool, design_msg: Design, design: DesignSpec
                        ) -> tuple[RoverTelemetry, RoverModel] | None:
-        """The telemetry publisher and rover of a goal, when it asks for telemetry and
+        """The telemetry publisher and rover of a run, when its goal asks for telemetry and
         somebody listens (else None: the run costs what it costs in process)."""
         telemetry = self.telemetry
-        if telemetry is None or not request.telemetry:
+        if telemetry is None or not requested:
             return None
         try:
             model = get_concept(design.concept).build(design.parameters)
@@ -321,13 +393,13 @@ class EvaluationServer:
         if not telemetry.wait_for_recorder(RECORDER_WAIT, expected=self.recorded):
             self.node.get_logger().warning(
                 f"the recorder does not listen to every telemetry topic after "
-                f"{RECORDER_WAIT:g} s; the recording of {request.design.id!r} may lack some")
+                f"{RECORDER_WAIT:g} s; the recording of {design_msg.id!r} may lack some")
         return (telemetry, model) if telemetry.watched() else None
 
-    def _observer(self, goal_handle: ServerGoalHandle,
+    def _observer(self, design_msg: Design, progress: Callable[[float, float], None] | None,
                   telemetry_of: tuple[RoverTelemetry, RoverModel] | None
                   ) -> Callable[[Sample], None]:
-        """Feedback of one goal, and its telemetry when ``telemetry_of`` is given."""
+        """Progress of one run, and its telemetry when ``telemetry_of`` is given."""
         duration = self.scenario.duration
         last_feedback = [time.monotonic()]
         telemetry = telemetry_of[0] if telemetry_of is not None else None
@@ -335,15 +407,14 @@ class EvaluationServer:
 
         def observe(sample: Sample) -> None:
             now = time.monotonic()
-            if now - last_feedback[0] >= FEEDBACK_PERIOD:
+            if progress is not None and now - last_feedback[0] >= FEEDBACK_PERIOD:
                 last_feedback[0] = now
-                goal_handle.publish_feedback(Evaluate.Feedback(
-                    sim_time=sample.time, progress=min(sample.time / duration, 1.0)))
+                progress(sample.time, min(sample.time / duration, 1.0))
             if telemetry is None:
                 return
             if not started[0]:
                 started[0] = True
-                self._begin_telemetry(telemetry, telemetry_of[1], goal_handle.request.design)
+                self._begin_telemetry(telemetry, telemetry_of[1], design_msg)
             telemetry.observe(sample)
 
         return observe
@@ -373,3 +444,9 @@ class EvaluationServer:
             self._closed = True
             self._timer.cancel()
         self._server.destroy()
+        self._batch_server.destroy()
+
+
+def _interrupted(result: EvaluationResult) -> bool:
+    """The evaluation was stopped before its end (cancelled, or the node stops)."""
+    return result.status is Status.ERROR and result.message == CANCELLED

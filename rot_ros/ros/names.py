@@ -18,6 +18,10 @@ RESULTS_TOPIC = f"{ROOT}/results"
 """Every counted :class:`rot_interfaces.msg.EvaluationResult` of a run (transient-local)."""
 GENERATIONS_TOPIC = f"{ROOT}/generations"
 """One :class:`rot_interfaces.msg.GenerationSummary` per finished generation."""
+EVALUATE_ACTION = "evaluate"
+"""A sim node's :class:`rot_interfaces.action.Evaluate` action, in its namespace."""
+EVALUATE_BATCH_ACTION = "evaluate_batch"
+"""A sim node's :class:`rot_interfaces.action.EvaluateBatch` action, in its namespace."""
 
 _NOT_NAME_CHARS = re.compile(r"[^A-Za-z0-9_]")
 
@@ -49,7 +53,12 @@ def sim_namespace(scenario: str, worker: int) -> str:
 
 def evaluate_action(scenario: str, worker: int) -> str:
     """Evaluate action of one sim node, e.g. ``/rot/sim/C/w0/evaluate``."""
-    return f"{sim_namespace(scenario, worker)}/evaluate"
+    return f"{sim_namespace(scenario, worker)}/{EVALUATE_ACTION}"
+
+
+def evaluate_batch_action(scenario: str, worker: int) -> str:
+    """EvaluateBatch action of one sim node, e.g. ``/rot/sim/C/w0/evaluate_batch``."""
+    return f"{sim_namespace(scenario, worker)}/{EVALUATE_BATCH_ACTION}"
 
 
 def sim_node_name(scenario: str, worker: int) -> str:

@@ -212,24 +212,26 @@ PROBE_WAIT_S = 3.0
 
 
 def connect_evaluate_client(ros: RosHarness, action_name: str, process=None,
-                            timeout: float = 60.0):
-    """An Evaluate action client whose goals are known to reach the server.
+                            timeout: float = 60.0, *, batch: bool = False):
+    """An Evaluate (or EvaluateBatch) action client whose goals are known to reach the server.
 
     ``wait_for_server`` only says that this side discovered the server; until the server
     has discovered this client too, Fast DDS drops the goal requests (the dispatcher
     retries them, a test's single goal would just time out). Probe goals for a scenario the
-    node does not serve are sent until one is answered; each ends at once with an error.
+    node does not serve are sent until one is answered; each ends at once with an error
+    (a batch probe, without designs, with no result).
     """
-    from rot_interfaces.action import Evaluate
+    from rot_interfaces.action import Evaluate, EvaluateBatch
 
-    client = ros.action_client(Evaluate, action_name)
+    client = ros.action_client(EvaluateBatch if batch else Evaluate, action_name)
+    probe = (EvaluateBatch.Goal(scenario=PROBE_SCENARIO) if batch
+             else evaluate_goal(PROBE_SCENARIO, "probe"))
     deadline = time.monotonic() + timeout
     if not client.wait_for_server(timeout_sec=timeout):
         pytest.fail(f"no action server {action_name}; log:\n"
                     f"{log_text(getattr(process, 'log_path', None))}")
     while time.monotonic() < deadline:
-        future = ros.in_group(lambda: client.send_goal_async(
-            evaluate_goal(PROBE_SCENARIO, "probe")))
+        future = ros.in_group(lambda: client.send_goal_async(probe))
         answer_by = min(time.monotonic() + PROBE_WAIT_S, deadline)
         while not future.done() and time.monotonic() < answer_by:
             time.sleep(0.02)
