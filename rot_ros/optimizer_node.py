@@ -586,6 +586,7 @@ class OptimizerNode(Node):
             "cpu_cores": cores,
             "evaluation_wall_time_s": stats.evaluation_wall_time,
             "dispatched": stats.dispatched,
+            "goals": stats.goals,  # a batch of jobs is one goal
             "retried": stats.retried,
             # telemetry replays of the nominal and the selected optimum (not counted)
             "replays_dispatched": replays.dispatched,

@@ -1,13 +1,17 @@
 """Jobs (design x scenario) to the sim nodes the optimizer discovers, and results back.
 
 Workers are known only through their heartbeats on :data:`~rot_ros.ros.names.WORKERS_TOPIC`
-(scenario, action name, state). A job goes to an idle worker of its scenario, the one that
-has been idle longest, so that load spreads over several workers of a scenario. While
-every worker of a scenario is busy and at least as many of its jobs wait as it has
-workers, each worker also gets the next job in advance: it waits in the worker's queue
-and starts the moment the running one ends, without the round trip of a result and a new
-goal between them (about 5 % of an evaluation of a fraction of a second). A job is tried
-again, on any worker, when
+(scenario, action names, state). Jobs go to an idle worker of their scenario, the one that
+has been idle longest, so that load spreads over several workers of a scenario. Jobs that
+may run anywhere without telemetry (a generation's) go in batches (one EvaluateBatch goal):
+the action's round trip costs 12-16 ms of CPU here, some 7 % of a design's evaluations if
+paid for each. A batch takes a share of its scenario's waiting jobs, smaller as fewer wait
+(guided self-scheduling: :func:`batch_size`), so that the workers of a scenario end a
+generation together. While every worker of a scenario is busy and at least as many of its
+jobs wait as it has workers, each worker also gets its next goal in advance: it waits in
+the worker's queue and starts the moment the running one ends, without the round trip of
+a result and a new goal between them. A batch's results come as feedback while it runs
+and count at once. A job is tried again, on any worker, when
 
 - its worker's heartbeat goes stale or says ``stopping`` (the worker died or left), or
   keeps saying ``idle`` without the result (the worker was restarted),
@@ -21,6 +25,8 @@ again, on any worker, when
 
 after ``max_attempts`` failed attempts (a rejection is no failure, nor are the first
 :data:`FORGOTTEN_UNCOUNTED` forgotten goals) it ends with a ``timeout`` (or ``error``) result.
+When a batch fails, only its first job without a result counts a failure (the one that
+ran: the worker runs a batch in order); the others had not started and go back uncounted.
 Each job's result is counted once: the first result for a job wins, later ones (an attempt
 that was given up but finished after all) are ignored.
 
@@ -47,7 +53,8 @@ from rclpy.callback_groups import MutuallyExclusiveCallbackGroup
 from rclpy.node import Node
 from rclpy.task import Future
 
-from rot_interfaces.action import Evaluate
+from rot_interfaces.action import Evaluate, EvaluateBatch
+from rot_interfaces.msg import EvaluationResult as ResultMsg
 from rot_interfaces.msg import WorkerStatus
 from rot_ros.errors import RotError
 from rot_ros.ros import names, qos
@@ -66,6 +73,9 @@ FORGOTTEN_UNCOUNTED = 2
 """Attempts of a job whose worker no longer knows the goal that are retried uncounted."""
 GOAL_RESPONSE_TIMEOUT = 15.0
 """Seconds to wait for a worker to accept or reject a goal before trying again."""
+MAX_BATCH = 8
+"""Most jobs in one EvaluateBatch goal: the protocol's cost is then an eighth, and a failed
+batch sends back at most that many jobs."""
 FIRST_RESPONSE_TIMEOUT = 3.0
 """The same for a worker that has answered no goal yet: rmw drops the answer to a request
 whose client the server has not discovered yet ("failed to send response"), which cost a
@@ -96,6 +106,17 @@ class Job:
         """``(design_id, scenario)``."""
         return (self.design.design_id, self.scenario)
 
+    @property
+    def batchable(self) -> bool:
+        """It may share a goal with other jobs (any worker, no telemetry)."""
+        return not self.telemetry and not self.worker
+
+
+def batch_size(waiting: int, workers: int) -> int:
+    """Jobs of a scenario for the next batch: half a worker's share of the waiting ones (a
+    worker holds two goals), at most :data:`MAX_BATCH`, at least one."""
+    return max(1, min(MAX_BATCH, math.ceil(waiting / (2 * max(workers, 1)))))
+
 
 @dataclass
 class Worker:
@@ -106,9 +127,11 @@ class Worker:
         node_name: Its fully qualified node name.
         scenario: Scenario it serves.
         client: Action client to it.
+        batch_client: Client of its EvaluateBatch action (None: it serves single goals).
+        batch_action_name: The name of that action ("" without one).
         state: Last announced state.
         heard: When its last heartbeat arrived (monotonic) [s].
-        jobs: Jobs it runs or holds queued for us, oldest first.
+        goals: Goals it runs or holds queued for us, oldest first.
         free_since: When it last became free (monotonic) [s].
         blocked_until: Left alone until then (monotonic) [s].
         wait_for_idle_after: A given-up job may still run on it: wait for a heartbeat that
@@ -120,9 +143,11 @@ class Worker:
     node_name: str
     scenario: str
     client: ActionClient
+    batch_client: ActionClient | None = None
+    batch_action_name: str = ""
     state: str = WorkerStatus.STATE_IDLE
     heard: float = 0.0
-    jobs: list[JobKey] = field(default_factory=list)
+    goals: list[_Attempt] = field(default_factory=list)
     free_since: float = 0.0
     blocked_until: float = 0.0
     wait_for_idle_after: float | None = None
@@ -131,18 +156,26 @@ class Worker:
 
 @dataclass(eq=False)  # compared and hashed by identity: a set holds the running ones
 class _Attempt:
-    job: Job
+    """One goal: a job (Evaluate), or several of one scenario (EvaluateBatch)."""
+
+    jobs: tuple[Job, ...]
     worker: Worker
     started: float
+    batch: bool
+    allowance: float  # seconds it may take from dispatch to its last result
     goal: ClientGoalHandle | None = None
     given_up: bool = False
     idle_seen: float | None = None  # when its worker first said idle with the goal accepted
-    queued: bool = False  # sent while its worker ran another job: it waits that one out
+    queued: bool = False  # sent while its worker ran another goal: it waits that one out
+    open: list[JobKey] = field(default_factory=list)  # jobs without a result from it, in order
+
+    def __post_init__(self) -> None:
+        self.open = [job.key for job in self.jobs]
 
     @property
-    def allowance(self) -> float:
-        """Seconds it may take from dispatch to result (a queued one waits a job first)."""
-        return self.job.timeout * (2.0 if self.queued else 1.0)
+    def action_name(self) -> str:
+        """The action its goal went to."""
+        return self.worker.batch_action_name if self.batch else self.worker.action_name
 
 
 @dataclass
@@ -159,7 +192,8 @@ class DispatchStats:
     """Counters of a dispatcher.
 
     Attributes:
-        dispatched: Goals sent.
+        dispatched: Jobs sent (each job of a batch counts).
+        goals: Goals sent (a batch is one).
         retried: Attempts given up and retried (dead worker, abort, reject, timeout).
         results: Results counted (simulated or recorded).
         evaluation_wall_time: Sum of the counted results' wall times [s].
@@ -167,6 +201,7 @@ class DispatchStats:
     """
 
     dispatched: int = 0
+    goals: int = 0
     retried: int = 0
     results: int = 0
     evaluation_wall_time: float = 0.0
@@ -320,12 +355,18 @@ class Dispatcher:
         for follower in self._followers:
             follower._on_status(msg)
 
-    def _client(self, action_name: str) -> ActionClient:
-        """The action client of a worker (the leader's, when this dispatcher follows one:
-        the leader notes every heartbeat before its followers)."""
+    def _clients(self, msg: WorkerStatus) -> tuple[ActionClient, ActionClient | None]:
+        """The action clients of a new worker: Evaluate, and EvaluateBatch if it serves that
+        (the leader's, when this dispatcher follows one: the leader notes every heartbeat
+        before its followers)."""
         if self._leader is not None:
-            return self._leader.workers[action_name].client
-        return ActionClient(self.node, Evaluate, action_name, callback_group=self._group)
+            known = self._leader.workers[msg.action_name]
+            return known.client, known.batch_client
+        batch_client = ActionClient(self.node, EvaluateBatch, msg.batch_action_name,
+                                    callback_group=self._group) \
+            if msg.batch_action_name else None
+        return (ActionClient(self.node, Evaluate, msg.action_name, callback_group=self._group),
+                batch_client)
 
     def _note_status(self, msg: WorkerStatus) -> None:
         now = time.monotonic()
@@ -336,9 +377,11 @@ class Dispatcher:
             if worker is None:
                 if msg.state == WorkerStatus.STATE_STOPPING:
                     return
+                client, batch_client = self._clients(msg)
                 worker = Worker(action_name=msg.action_name, node_name=msg.node_name,
-                                scenario=msg.scenario,
-                                client=self._client(msg.action_name),
+                                scenario=msg.scenario, client=client,
+                                batch_client=batch_client,
+                                batch_action_name=msg.batch_action_name if batch_client else "",
                                 free_since=now)
                 self.workers[msg.action_name] = worker
                 self.node.get_logger().info(
@@ -415,7 +458,7 @@ class Dispatcher:
                                        f"{attempt.worker.node_name}", status=Status.TIMEOUT)
             elif attempt.goal is None and now - attempt.started > (
                     limit := GOAL_RESPONSE_TIMEOUT
-                    if attempt.worker.action_name in self._answered
+                    if attempt.action_name in self._answered
                     else FIRST_RESPONSE_TIMEOUT):
                 # the request or its answer was lost (a service just discovered, a flood):
                 # try again; should the goal run after all, its result still counts first.
@@ -431,17 +474,24 @@ class Dispatcher:
         self._running.discard(attempt)
 
     def _give_up(self, attempt: _Attempt, reason: str, status: Status = Status.ERROR) -> None:
-        """Count a failed attempt: free its worker, retry the job or end it."""
+        """Count a failed attempt: free its worker, retry its jobs or end them.
+
+        Its first job without a result was running when it failed and counts the failure;
+        a batch's others had not started and go back uncounted.
+        """
         self._finish(attempt)
         self._release(attempt)
-        key = attempt.job.key
-        if key in self._results:
+        open_keys = [key for key in attempt.open if key not in self._results]
+        for key in open_keys[1:]:
+            self._return(key)
+        if not open_keys:
             return
+        key = open_keys[0]
         state = self._jobs[key]
         state.failures += 1
         state.last_failure = reason
-        if any(not a.given_up for a in state.attempts):
-            return  # another attempt still runs
+        if self._tried_elsewhere(key):
+            return
         if state.failures < self.max_attempts:
             self.stats.retried += 1
             self._retry(key)
@@ -452,6 +502,15 @@ class Dispatcher:
                 result=EvaluationResult(scenario=key[1], status=status,
                                         message=f"{state.failures} attempts failed; last: "
                                                 f"{reason}")))
+
+    def _tried_elsewhere(self, key: JobKey) -> bool:
+        """Another attempt of the job still runs."""
+        return any(not a.given_up for a in self._jobs[key].attempts)
+
+    def _return(self, key: JobKey) -> None:
+        """Send a job again without counting a failure (unless another attempt runs)."""
+        if not self._tried_elsewhere(key):
+            self._retry(key)
 
     def _preferred(self, job: Job, now: float) -> Worker | None:
         """The live worker a job asks for (it waits for it), or None (any will do)."""
@@ -465,7 +524,7 @@ class Dispatcher:
 
     def _free_workers(self, scenario: str, now: float) -> list[Worker]:
         return [w for w in self.workers.values()
-                if w.scenario == scenario and not w.jobs and self._available(w, now)
+                if w.scenario == scenario and not w.goals and self._available(w, now)
                 and w.state == WorkerStatus.STATE_IDLE]
 
     def _available(self, worker: Worker, now: float) -> bool:
@@ -473,13 +532,12 @@ class Dispatcher:
                 and worker.wait_for_idle_after is None and worker.client.server_is_ready())
 
     def _queue_workers(self, scenario: str, now: float) -> list[Worker]:
-        """Busy workers of a scenario that can take a job in advance, soonest done first:
-        one running job of ours, accepted (so the worker is not about to go)."""
-        running = {a.worker.action_name: a for a in self._running if a.goal is not None}
+        """Busy workers of a scenario that can take a goal in advance, soonest done first:
+        one running goal of ours, accepted (so the worker is not about to go)."""
         ready = [w for w in self.workers.values()
-                 if w.scenario == scenario and len(w.jobs) == 1 and self._available(w, now)
-                 and w.action_name in running]
-        return sorted(ready, key=lambda w: running[w.action_name].started)
+                 if w.scenario == scenario and len(w.goals) == 1
+                 and w.goals[0].goal is not None and self._available(w, now)]
+        return sorted(ready, key=lambda w: w.goals[0].started)
 
     def _dispatch(self, now: float) -> None:
         waiting: deque[JobKey] = deque()
@@ -495,80 +553,147 @@ class Dispatcher:
                 waiting.append(key)
                 continue
             worker = min(free, key=lambda w: (w.free_since, w.action_name))
-            self._send(self._jobs[key], worker, now)
+            self._send(self._goal_jobs(key, worker, now), worker, now)
         self._pending = waiting
         # every worker of a scenario busy, and jobs enough for all of them: queue one each
         for scenario in dict.fromkeys(key[1] for key in self._pending):
-            keys = [key for key in self._pending if key[1] == scenario
-                    and self._preferred(self._jobs[key].job, now) is None]
+            def anywhere(scenario: str = scenario) -> list[JobKey]:
+                return [key for key in self._pending if key[1] == scenario
+                        and self._preferred(self._jobs[key].job, now) is None]
+
             workers = [w for w in self.workers.values()
                        if w.scenario == scenario and self._alive(w, now)]
-            if len(keys) < len(workers):
+            if len(anywhere()) < len(workers):
                 continue
-            for worker, key in zip(self._queue_workers(scenario, now), keys, strict=False):
-                self._pending.remove(key)
-                self._send(self._jobs[key], worker, now, queued=True)
+            for worker in self._queue_workers(scenario, now):
+                keys = anywhere()
+                if not keys:
+                    break
+                self._pending.remove(keys[0])
+                self._send(self._goal_jobs(keys[0], worker, now), worker, now, queued=True)
 
-    def _send(self, state: _JobState, worker: Worker, now: float, *, queued: bool = False
+    def _goal_jobs(self, first: JobKey, worker: Worker, now: float) -> list[Job]:
+        """The jobs of the next goal for a worker: ``first`` (taken from the queue), and
+        more of its scenario from the queue when both the job and the worker can batch."""
+        job = self._jobs[first].job
+        if (not job.batchable or worker.batch_client is None
+                or not worker.batch_client.server_is_ready()):
+            return [job]
+        others = [key for key in self._pending if key[1] == job.scenario
+                  and key not in self._results and self._jobs[key].job.batchable]
+        workers = sum(1 for w in self.workers.values()
+                      if w.scenario == job.scenario and self._alive(w, now))
+        taken = others[:batch_size(1 + len(others), workers) - 1]
+        for key in taken:
+            self._pending.remove(key)
+        return [job, *(self._jobs[key].job for key in taken)]
+
+    def _send(self, jobs: list[Job], worker: Worker, now: float, *, queued: bool = False
               ) -> None:
-        job = state.job
-        attempt = _Attempt(job=job, worker=worker, started=now, queued=queued)
-        state.attempts.append(attempt)
+        allowance = sum(job.timeout for job in jobs)
+        if queued:  # it waits the running goal out
+            allowance += worker.goals[0].allowance
+        attempt = _Attempt(jobs=tuple(jobs), worker=worker, started=now, batch=len(jobs) > 1,
+                           allowance=allowance, queued=queued)
+        for job in jobs:
+            self._jobs[job.key].attempts.append(attempt)
         self._running.add(attempt)
-        worker.jobs.append(job.key)
-        self.stats.dispatched += 1
-        goal = Evaluate.Goal(design=design_to_msg(job.design), scenario=job.scenario,
-                             telemetry=job.telemetry)
-        future = worker.client.send_goal_async(goal)
+        worker.goals.append(attempt)
+        self.stats.dispatched += len(jobs)
+        self.stats.goals += 1
+        if attempt.batch:
+            future = worker.batch_client.send_goal_async(
+                EvaluateBatch.Goal(designs=[design_to_msg(job.design) for job in jobs],
+                                   scenario=jobs[0].scenario),
+                feedback_callback=lambda message: self._on_feedback(attempt, message))
+        else:
+            future = worker.client.send_goal_async(Evaluate.Goal(
+                design=design_to_msg(jobs[0].design), scenario=jobs[0].scenario,
+                telemetry=jobs[0].telemetry))
         future.add_done_callback(lambda f: self._queue("goal", attempt, f))
 
     def _on_goal_response(self, attempt: _Attempt, future: Future) -> None:
         goal = future.result() if future.exception() is None else None
         if goal is not None:
-            self._answered.add(attempt.worker.action_name)
+            self._answered.add(attempt.action_name)
         if goal is None or not goal.accepted:
             if not attempt.given_up:
                 attempt.worker.blocked_until = time.monotonic() + REJECT_BACKOFF
                 self._finish(attempt)
                 self._release(attempt)
                 # a rejection is not the design's fault: retry without counting it
-                self._retry(attempt.job.key)
+                for key in attempt.open:
+                    self._return(key)
             return
         attempt.goal = goal
         goal.get_result_async().add_done_callback(lambda f: self._queue("result", attempt, f))
 
-    def _settle(self, attempt: _Attempt, future: Future) -> None:
-        """Count the result of an attempt, or give the attempt up."""
-        response = future.result() if future.exception() is None else None
-        status = response.status if response is not None else GoalStatus.STATUS_UNKNOWN
-        self._release(attempt)
-        if status == GoalStatus.STATUS_SUCCEEDED:
+    def _on_feedback(self, attempt: _Attempt, message: EvaluateBatch.Impl.FeedbackMessage
+                     ) -> None:
+        """Count the results a running batch reports (called in the action clients' group)."""
+        with self._condition:
+            if self._closed:
+                return
             try:
-                result = result_from_msg(response.result.result)
+                self._take(attempt, message.feedback.results)
             except RotError as error:
                 if not attempt.given_up:
                     self._give_up(attempt, f"malformed result: {error}")
-                return
-            self._finish(attempt)
-            if attempt.job.key not in self._results:
-                self._count(attempt.job.key, result)
+
+    def _take(self, attempt: _Attempt, results: Iterable[ResultMsg]) -> None:
+        """Count an attempt's results that are the first of their job.
+
+        Raises:
+            RotError: A result message is malformed.
+        """
+        scenario = attempt.jobs[0].scenario
+        for message in results:
+            result = result_from_msg(message)
+            key = (result.design_id, scenario)
+            if key in attempt.open:
+                attempt.open.remove(key)
+                if key not in self._results:
+                    self._count(key, result)
+
+    def _settle(self, attempt: _Attempt, future: Future) -> None:
+        """Count the results of an attempt's goal, or give the attempt up."""
+        response = future.result() if future.exception() is None else None
+        status = response.status if response is not None else GoalStatus.STATUS_UNKNOWN
+        self._release(attempt)
+        if response is not None and attempt.batch:
+            delivered = list(response.result.results)  # a failed batch's done designs too
+        elif status == GoalStatus.STATUS_SUCCEEDED:
+            delivered = [response.result.result]
+        else:
+            delivered = []
+        try:
+            self._take(attempt, delivered)
+        except RotError as error:
+            if not attempt.given_up:
+                self._give_up(attempt, f"malformed result: {error}")
             return
-        state = self._jobs[attempt.job.key]
+        open_keys = [key for key in attempt.open if key not in self._results]
+        if not open_keys:
+            self._finish(attempt)
+            return
         if (status == GoalStatus.STATUS_UNKNOWN and response is not None
-                and state.forgotten < FORGOTTEN_UNCOUNTED):
+                and all(self._jobs[key].forgotten < FORGOTTEN_UNCOUNTED for key in open_keys)):
             # the worker answered that it does not know the goal: its result expired before
             # it was asked for (a stalled client), or the worker restarted; not the design's
             # fault, so it is tried again without counting a failure (a few times: a worker
             # that always forgets must not keep the job going round)
             if not attempt.given_up:
-                state.forgotten += 1
                 self._finish(attempt)
-                self._retry(attempt.job.key)
+                for key in open_keys:
+                    self._jobs[key].forgotten += 1
+                    self._return(key)
             return
         if not attempt.given_up:
-            message = response.result.result.message if response is not None else ""
-            self._give_up(attempt, f"goal ended with status {status} on "
-                                   f"{attempt.worker.node_name}" +
+            message = response.result.result.message \
+                if response is not None and not attempt.batch else ""
+            ended = (f"lacks {len(open_keys)} of its results"
+                     if status == GoalStatus.STATUS_SUCCEEDED else f"ended with status {status}")
+            self._give_up(attempt, f"goal {ended} on {attempt.worker.node_name}" +
                           (f": {message}" if message else ""))
 
     def _retry(self, key: JobKey) -> None:
@@ -578,9 +703,9 @@ class Dispatcher:
 
     def _release(self, attempt: _Attempt) -> None:
         worker = attempt.worker
-        if attempt.job.key in worker.jobs:
-            worker.jobs.remove(attempt.job.key)
-            if not worker.jobs:
+        if attempt in worker.goals:
+            worker.goals.remove(attempt)
+            if not worker.goals:
                 worker.free_since = time.monotonic()
 
     def _count(self, key: JobKey, result: WorkerResult) -> None:

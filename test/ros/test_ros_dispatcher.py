@@ -1,7 +1,8 @@
 """The dispatcher in process: a job whose worker no longer knows its goal when the result is
 asked for is sent again, first without counting a failure, and a worker that always
 forgets does not keep the job going round; a new worker's unanswered first goal is sent
-again soon."""
+again soon; a generation's jobs go in batches, and a batch that fails blames only the job
+that was running."""
 
 from __future__ import annotations
 
@@ -20,12 +21,16 @@ from rot_ros.ros.dispatcher import (
     FIRST_RESPONSE_TIMEOUT,
     FORGOTTEN_UNCOUNTED,
     GOAL_RESPONSE_TIMEOUT,
+    MAX_BATCH,
     Dispatcher,
     Job,
+    batch_size,
 )
 from rot_ros.scenario.loader import load_scenario
+from rot_ros.sim.evaluate import evaluate
 
 SCENARIO = "FORGET"  # scenario C under an id no other test's worker serves
+BATCH_SCENARIO = "BATCHES"
 
 
 def _forget_first(server, forgotten: int) -> list[int]:
@@ -135,3 +140,59 @@ def test_a_new_workers_unanswered_first_goal_is_sent_again_soon(ros) -> None:
             dispatcher.close()
             ros.executor.remove_node(node)
             node.destroy_node()
+
+
+@pytest.mark.parametrize("waiting, workers, size", [
+    (40, 1, MAX_BATCH), (40, 2, MAX_BATCH), (12, 2, 3), (3, 2, 1), (1, 1, 1), (0, 1, 1),
+    (5, 0, 3)])
+def test_a_batch_is_half_a_workers_share_of_the_waiting_jobs(waiting, workers, size) -> None:
+    assert batch_size(waiting, workers) == size
+
+
+def _designs(count: int) -> list[DesignSpec]:
+    return [DesignSpec(f"d{n}", 1, "exomars",
+                       {"wheel_radius": 0.11 + 0.0025 * n, "vehicle_track": 1.0})
+            for n in range(count)]
+
+
+def _breaking(wheel_radius: float):
+    """An evaluator that raises for one design (a bug it meets), else evaluates."""
+
+    def breaking(concept, parameters, *args, **kwargs):
+        if parameters.get("wheel_radius") == wheel_radius:
+            raise RuntimeError("a bug met by one design")
+        return evaluate(concept, parameters, *args, **kwargs)
+
+    return breaking
+
+
+def test_a_generations_jobs_go_in_batches_and_a_failing_one_alone_is_blamed(ros) -> None:
+    designs = _designs(12)
+    broken = designs[5]
+    scenario = dataclasses.replace(load_scenario("C"), id=BATCH_SCENARIO)
+    with in_process_server(ros, "batching", scenario, heartbeat_period=0.5,
+                           evaluator=_breaking(broken.parameters["wheel_radius"])):
+        node = Node("dispatching_batches", namespace="/rot/test", context=ros.context)
+        dispatcher = Dispatcher(node, max_attempts=3)
+        ros.executor.add_node(node)
+        try:
+            assert not dispatcher.wait_for_workers([BATCH_SCENARIO], 20.0)
+            jobs = [Job(design, BATCH_SCENARIO, timeout=60.0) for design in designs]
+            dispatcher.submit(jobs)
+            results = dispatcher.wait_all([job.key for job in jobs], timeout=180.0)
+        finally:
+            dispatcher.close()
+            ros.executor.remove_node(node)
+            node.destroy_node()
+    assert len(results) == len(jobs)
+    statuses = {key[0]: str(result.result.status) for key, result in results.items()}
+    assert statuses.pop(broken.design_id) == "error"
+    assert set(statuses.values()) == {"ok"}
+    assert "3 attempts failed" in results[(broken.design_id, BATCH_SCENARIO)].result.message
+    # only the failing design counted failures; the designs after it in its batches were
+    # sent again uncounted
+    assert dispatcher.stats.retried == 2
+    assert dispatcher.stats.goals < dispatcher.stats.dispatched
+    expected = evaluate("exomars", designs[7].parameters, load_scenario("C"))
+    assert results[(designs[7].design_id, BATCH_SCENARIO)].result.objectives == \
+        expected.objectives
