@@ -9,8 +9,10 @@ Run ``python benchmarks/bench_graph.py`` for a short report, ``--json`` for one 
   reference study (one sim node each), every process on one core; one goal at a time,
   each after an in-process evaluation, and *pipelined* as the optimizer uses a worker: the
   next goal is sent while one runs, so it waits at the worker and starts when the running
-  one ends (short blocks of such goals alternate with in-process blocks). Each figure is
-  the median over adjacent pairs, which a change of the machine's speed affects alike. The
+  one ends (short blocks of such goals alternate with in-process blocks); and *batched*,
+  as the optimizer sends a generation's jobs: eight designs in one EvaluateBatch goal
+  (the action's round trip, some 12-16 ms of CPU here, is paid once for them). Each figure
+  is the median over adjacent pairs, which a change of the machine's speed affects alike. The
   study's figure weighs each scenario's overhead by its in-process time (a study runs each
   once per design). Once more for one scenario with a subscriber on every telemetry topic
   (then the messages are built and sent).
@@ -56,9 +58,10 @@ from sensor_msgs.msg import Imu, JointState
 from tf2_msgs.msg import TFMessage
 from visualization_msgs.msg import MarkerArray
 
-from rot_interfaces.action import Evaluate
+from rot_interfaces.action import Evaluate, EvaluateBatch
 from rot_interfaces.msg import Design
 from rot_ros.ros import names, qos
+from rot_ros.ros.dispatcher import MAX_BATCH
 from rot_ros.ros.processes import (
     DISCOVERY_RANGE_ENV,
     ProcessGroup,
@@ -132,13 +135,17 @@ def _subscribe_telemetry(node: Node, namespace: str) -> list:
 
 
 class _Worker:
-    """A client of one sim node's Evaluate action, its goals sent from the client's group."""
+    """A client of one sim node's Evaluate and EvaluateBatch actions, its goals sent from the
+    clients' group."""
 
     def __init__(self, node: Node, in_group: _InGroup, scenario: str) -> None:
         self.scenario = scenario
         self.in_group = in_group
         self.client = ActionClient(node, Evaluate, names.evaluate_action(scenario, 0),
                                    callback_group=in_group.group)
+        self.batch_client = ActionClient(node, EvaluateBatch,
+                                         names.evaluate_batch_action(scenario, 0),
+                                         callback_group=in_group.group)
         self.plain = Evaluate.Goal(design=NOMINAL, scenario=scenario)
         # a goal with telemetry publishes at the sim node's rate to whoever listens
         self.watched = Evaluate.Goal(design=NOMINAL, scenario=scenario, telemetry=True)
@@ -147,21 +154,24 @@ class _Worker:
         """Wait for the server, and until it has discovered this client too (its goal
         requests are dropped before): a probe, a scenario the node does not serve, ends
         at once with an error; it is repeated until one is answered."""
-        if not self.client.wait_for_server(timeout_sec=60.0):
-            raise TimeoutError(f"the sim node of {self.scenario} did not start")
-        probe = Evaluate.Goal(design=NOMINAL, scenario="__probe__")
-        for _ in range(20):
-            with contextlib.suppress(TimeoutError):
-                self._goal_handle(probe, 3.0)
-                return
-        raise TimeoutError(f"the sim node of {self.scenario} answers no goal")
+        for client, probe in ((self.client, Evaluate.Goal(design=NOMINAL, scenario="__probe__")),
+                              (self.batch_client, EvaluateBatch.Goal(scenario="__probe__"))):
+            if not client.wait_for_server(timeout_sec=60.0):
+                raise TimeoutError(f"the sim node of {self.scenario} did not start")
+            for _ in range(20):
+                with contextlib.suppress(TimeoutError):
+                    self._goal_handle(probe, 3.0, client)
+                    break
+            else:
+                raise TimeoutError(f"the sim node of {self.scenario} answers no goal")
 
-    def _goal_handle(self, goal: Evaluate.Goal, timeout: float):
-        return _wait(self.in_group(lambda: self.client.send_goal_async(goal)), timeout)
+    def _goal_handle(self, goal, timeout: float, client: ActionClient | None = None):
+        client = client or self.client
+        return _wait(self.in_group(lambda: client.send_goal_async(goal)), timeout)
 
-    def send(self, goal: Evaluate.Goal):
+    def send(self, goal, client: ActionClient | None = None):
         """Send a goal; return the future of its result once it is accepted."""
-        return self.in_group(self._goal_handle(goal, 60.0).get_result_async)
+        return self.in_group(self._goal_handle(goal, 60.0, client).get_result_async)
 
     def round_trips(self, goal: Evaluate.Goal, repeats: int) -> dict[str, float]:
         """One goal at a time, each right after an in-process evaluation, so that a change
@@ -204,6 +214,30 @@ class _Worker:
                 _wait(result, 600.0)
             through.append((time.perf_counter() - started) / block)
         return {"in_process_s": statistics.median(local),
+                "per_evaluation_s": statistics.median(through),
+                "overhead_fraction": statistics.median(
+                    t / s for t, s in zip(through, local, strict=True)) - 1.0}
+
+
+    def batched(self, repeats: int, block: int = MAX_BATCH) -> dict[str, float]:
+        """As the optimizer sends a generation's jobs: ``block`` designs in one
+        EvaluateBatch goal (the size of the batches of a generation of 40 per worker). Each
+        goal, sent after the previous one's result (its round trip unhidden), alternates
+        with as many in-process evaluations; the overhead is the median over these pairs
+        of the time per evaluation through the node / in process."""
+        goal = EvaluateBatch.Goal(designs=[NOMINAL] * block, scenario=self.scenario)
+        local, through = [], []
+        for number in range(repeats + 1):  # the first goal warms the node up
+            in_process = statistics.fmean(_in_process(self.scenario) for _ in range(block))
+            started = time.perf_counter()
+            response = _wait(self.send(goal, self.batch_client), 600.0)
+            elapsed = (time.perf_counter() - started) / block
+            if len(response.result.results) != block:
+                raise RuntimeError(f"the batch of {self.scenario} came back incomplete")
+            if number:
+                local.append(in_process)
+                through.append(elapsed)
+        return {"designs_per_goal": block, "in_process_s": statistics.median(local),
                 "per_evaluation_s": statistics.median(through),
                 "overhead_fraction": statistics.median(
                     t / s for t, s in zip(through, local, strict=True)) - 1.0}
@@ -257,7 +291,8 @@ def _measure_overhead(scenarios: str, repeats: int, telemetry_scenario: str,
             worker.connect()
         for scenario, worker in workers.items():
             per_scenario[scenario] = {"one_at_a_time": worker.round_trips(worker.plain, repeats),
-                                      "pipelined": worker.pipelined(repeats)}
+                                      "pipelined": worker.pipelined(repeats),
+                                      "batched": worker.batched(repeats)}
         watched = workers[telemetry_scenario]
         subscriptions = _subscribe_telemetry(node, names.sim_namespace(telemetry_scenario, 0))
         time.sleep(1.0)  # discovery of the new subscriptions
@@ -271,6 +306,7 @@ def _measure_overhead(scenarios: str, repeats: int, telemetry_scenario: str,
             node.destroy_subscription(subscription)
         for worker in workers.values():
             worker.client.destroy()
+            worker.batch_client.destroy()
         node.destroy_node()
     context.try_shutdown()
 
@@ -284,7 +320,8 @@ def _measure_overhead(scenarios: str, repeats: int, telemetry_scenario: str,
 
     return {"scenarios": per_scenario, "repeats": repeats,
             "study": {"one_at_a_time": study("one_at_a_time", "round_trip_s"),
-                      "pipelined": study("pipelined", "per_evaluation_s")},
+                      "pipelined": study("pipelined", "per_evaluation_s"),
+                      "batched": study("batched", "per_evaluation_s")},
             "telemetry_subscribed": {"scenario": telemetry_scenario, **telemetry},
             "target_fraction": OVERHEAD_TARGET}
 
@@ -408,16 +445,20 @@ def main(argv: list[str] | None = None) -> int:
         return 0
     overhead, parallel = report["overhead"], report["parallel"]
     for scenario, figures in overhead["scenarios"].items():
-        alone, pipelined = figures["one_at_a_time"], figures["pipelined"]
+        alone, pipelined, batched = (figures[mode] for mode in ("one_at_a_time", "pipelined",
+                                                                "batched"))
         print(f"{scenario}: in process {alone['in_process_s']:.3f} s, one goal at a time "
               f"{alone['round_trip_s']:.3f} s ({alone['overhead_fraction']:+.1%}), pipelined "
               f"{pipelined['per_evaluation_s']:.3f} s per evaluation "
-              f"({pipelined['overhead_fraction']:+.1%})")
+              f"({pipelined['overhead_fraction']:+.1%}), batched "
+              f"{batched['per_evaluation_s']:.3f} s ({batched['overhead_fraction']:+.1%})")
     study, telemetry = overhead["study"], overhead["telemetry_subscribed"]
-    print(f"ROS overhead per evaluation of the study ({''.join(overhead['scenarios'])}): one "
-          f"goal at a time {study['one_at_a_time']['overhead_fraction']:+.1%}, pipelined as "
-          f"the optimizer sends jobs {study['pipelined']['overhead_fraction']:+.1%}; target "
-          f"<= {OVERHEAD_TARGET:.0%}; {telemetry['scenario']} with telemetry subscribers "
+    print(f"ROS overhead per evaluation of the study ({''.join(overhead['scenarios'])}): "
+          f"batched as the optimizer sends a generation's jobs "
+          f"{study['batched']['overhead_fraction']:+.1%}; target <= {OVERHEAD_TARGET:.0%}; "
+          f"single goals one at a time {study['one_at_a_time']['overhead_fraction']:+.1%}, "
+          f"pipelined {study['pipelined']['overhead_fraction']:+.1%}; "
+          f"{telemetry['scenario']} with telemetry subscribers (single goals) "
           f"{telemetry['overhead_fraction']:+.1%}")
     idle = report["idle"]
     print(f"waiting graph of {idle['sim_nodes']} sim nodes: {idle['graph_ms_per_s']:.0f} ms of "
