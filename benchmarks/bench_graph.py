@@ -332,7 +332,7 @@ def _cpu_seconds(pid: int) -> float:
     return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
 
 
-def measure_idle(domain_id: int, settle_s: float = 15.0, window_s: float = 10.0
+def measure_idle(domain_id: int, settle_s: float = 45.0, window_s: float = 10.0
                  ) -> dict[str, object]:
     """CPU per second of each process of a graph that waits (no evaluation runs)."""
     scenarios, workers = STUDY_SCENARIOS[:-1], 2
@@ -350,7 +350,10 @@ def measure_idle(domain_id: int, settle_s: float = 15.0, window_s: float = 10.0
             processes["optimizer"] = group.start("optimizer", node_command(
                 "rot_ros.optimizer_node", {"study": str(study), "out": folder,
                                            "record": True}))
-            time.sleep(settle_s)  # started, discovered, waiting
+            # started, discovered, waiting: 14 processes on 2 cores take 20-30 s to import,
+            # load their scenarios and match every other's endpoints (after 15 s one run of
+            # 2026-12-21 still measured 1.9 s of CPU per second, after 40 s 0.14 s)
+            time.sleep(settle_s)
             before = {name: _cpu_seconds(p.popen.pid) for name, p in processes.items()}
             time.sleep(window_s)
             ms_per_s = {name: (_cpu_seconds(p.popen.pid) - before[name]) / window_s * 1e3
