@@ -394,7 +394,7 @@ def measure_parallel(domain_id: int, population: int, generations: int) -> dict[
                            "cpu_cores": summary["cpu_cores"], "population": population,
                            "generations": generations, "telemetry": policy,
                            "evaluations": summary["evaluations"],
-                           "dispatched": summary["dispatched"],
+                           "dispatched": summary["dispatched"], "goals": summary["goals"],
                            "wall_time_s": summary["wall_time_s"],
                            "parallel_efficiency": summary["parallel_efficiency"],
                            "target": EFFICIENCY_TARGET}
@@ -412,6 +412,7 @@ def measure_reference(domain_id: int) -> dict[str, object]:
                                  "25"], domain_id, Path(folder) / "out")
         elapsed = time.monotonic() - started
     return {"evaluations": summary["evaluations"], "dispatched": summary["dispatched"],
+            "goals": summary["goals"],
             "wall_time_s": summary["wall_time_s"], "total_time_s": elapsed,
             "parallel_efficiency": summary["parallel_efficiency"],
             "pareto_size": len(summary["pareto"]), "target_s": REFERENCE_TARGET_S}
