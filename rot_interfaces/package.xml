@@ -4,7 +4,7 @@
   <name>rot_interfaces</name>
   <version>0.1.0</version>
   <description>Messages and actions of rot_ros: designs, evaluation results, generation summaries,
-    sim node heartbeats and the Evaluate action.</description>
+    sim node heartbeats, and the Evaluate and EvaluateBatch actions.</description>
   <maintainer email="rot_ros@example.org">rot_ros developers</maintainer>
   <license>Apache-2.0</license>
 

@@ -129,8 +129,8 @@ def declare_settings(node: Node) -> SimNodeSettings:
     worker = declare_int(node, "worker", 0, "index of this worker among the scenario's workers",
                          high=999)
     mode = declare_string(node, "mode", "evaluate",
-                          "evaluate: serve the Evaluate action; drive: run one design "
-                          "continuously, driven by cmd_vel", choices=MODES)
+                          "evaluate: serve the Evaluate and EvaluateBatch actions; drive: run one "
+                          "design continuously, driven by cmd_vel", choices=MODES)
     rate = declare_float(node, "telemetry_rate_hz", 10.0,
                          "telemetry messages per second of simulated time (0: none)")
     constraints = declare_string(node, "constraints", "",
