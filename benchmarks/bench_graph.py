@@ -369,7 +369,10 @@ def _rot_optimize(args: list[str], domain_id: int, out: Path) -> dict:
     env = graph_environment(domain_id)
     command = [sys.executable, "-m", "rot_ros.cli", "optimize", *args, "--out", str(out),
                "--domain-id", str(domain_id), "--quiet"]
-    subprocess.run(command, env=env, check=True, capture_output=True, cwd=ROOT)
+    run = subprocess.run(command, env=env, capture_output=True, text=True, cwd=ROOT)
+    if run.returncode:
+        raise RuntimeError(f"rot optimize {' '.join(args)} exited with {run.returncode}: "
+                           f"{run.stderr.strip()[-2000:]}")
     return json.loads((out / "summary.json").read_text(encoding="utf-8"))
 
 
