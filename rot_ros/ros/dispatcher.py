@@ -313,10 +313,8 @@ class Dispatcher:
 
     def live_workers(self, scenario: str | None = None) -> list[Worker]:
         """Workers heard recently that are not stopping (of one scenario, or all)."""
-        now = time.monotonic()
         with self._condition:
-            return [w for w in self.workers.values() if self._alive(w, now)
-                    and (scenario is None or w.scenario == scenario)]
+            return self._live(scenario, time.monotonic())
 
     def wait_for_workers(self, scenarios: Iterable[str], timeout: float,
                          stop: threading.Event | None = None, *, count: int = 1) -> list[str]:
@@ -349,6 +347,16 @@ class Dispatcher:
     def _alive(self, worker: Worker, now: float) -> bool:
         return (now - worker.heard <= self.heartbeat_timeout
                 and worker.state != WorkerStatus.STATE_STOPPING)
+
+    def _live(self, scenario: str | None, now: float) -> list[Worker]:
+        """Live workers of a scenario (None: of all)."""
+        return [w for w in self.workers.values() if self._alive(w, now)
+                and (scenario is None or w.scenario == scenario)]
+
+    def _unassigned(self, scenario: str, now: float) -> list[JobKey]:
+        """Queued jobs of a scenario that any worker may run."""
+        return [key for key in self._pending if key[1] == scenario
+                and self._preferred(self._jobs[key].job, now) is None]
 
     def _on_status(self, msg: WorkerStatus) -> None:
         self._note_status(msg)
@@ -557,16 +565,10 @@ class Dispatcher:
         self._pending = waiting
         # every worker of a scenario busy, and jobs enough for all of them: queue one each
         for scenario in dict.fromkeys(key[1] for key in self._pending):
-            def anywhere(scenario: str = scenario) -> list[JobKey]:
-                return [key for key in self._pending if key[1] == scenario
-                        and self._preferred(self._jobs[key].job, now) is None]
-
-            workers = [w for w in self.workers.values()
-                       if w.scenario == scenario and self._alive(w, now)]
-            if len(anywhere()) < len(workers):
+            if len(self._unassigned(scenario, now)) < len(self._live(scenario, now)):
                 continue
             for worker in self._queue_workers(scenario, now):
-                keys = anywhere()
+                keys = self._unassigned(scenario, now)
                 if not keys:
                     break
                 self._pending.remove(keys[0])
@@ -581,9 +583,7 @@ class Dispatcher:
             return [job]
         others = [key for key in self._pending if key[1] == job.scenario
                   and key not in self._results and self._jobs[key].job.batchable]
-        workers = sum(1 for w in self.workers.values()
-                      if w.scenario == job.scenario and self._alive(w, now))
-        taken = others[:batch_size(1 + len(others), workers) - 1]
+        taken = others[:batch_size(1 + len(others), len(self._live(job.scenario, now))) - 1]
         for key in taken:
             self._pending.remove(key)
         return [job, *(self._jobs[key].job for key in taken)]
